@@ -1,0 +1,261 @@
+"""Reading, validating and slicing the YAML configuration.
+
+A run's configuration is checked in two passes before any job starts:
+
+1. the JSON schema (``workflow/schemas/config.schema.yaml``): types, known keys,
+   signs of strictly positive quantities, allowed option values;
+2. :func:`validate`: every number finite, every unit the one the key expects,
+   every case's feature point defined, and every feature point's parameter set
+   accepted by :class:`~dualspin.model.RocketParameters`.
+
+Errors are :class:`ConfigError` with a message naming the key path, the value and
+the allowed range.  A *slice* (:func:`case_slice`) is the self-contained part of the
+configuration one job needs; its SHA-256 goes into the job's NetCDF attributes.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from .model import FIELD_SPECS, ParameterError, RocketParameters
+
+__all__ = ["ConfigError", "load_config", "validate", "parameters_for", "initial_state",
+           "divergence_bound", "case_slice", "slice_sha256", "STUDIES", "default_schema_path"]
+
+STUDIES = ("phase_trajectories", "equilibrium_branch", "eigenvalues", "calibration")
+ANGLE_UNITS = {"deg": math.pi / 180.0, "rad": 1.0}
+INITIAL_STATE_UNITS = {"delta1": "angle", "delta2": "angle", "omega_eta": "rad s-1",
+                       "omega_zeta": "rad s-1"}
+SETTING_UNITS = {"duration": "s", "sample_interval": "s", "max": "m s-1", "step": "m s-1"}
+
+
+class ConfigError(ValueError):
+    """The configuration is invalid; the message names the key, value and allowed range."""
+
+
+def default_schema_path() -> Path:
+    """``workflow/schemas/config.schema.yaml`` of the source checkout."""
+    return Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
+
+
+def _key(path) -> str:
+    return ".".join(str(p) for p in path) or "<root>"
+
+
+def _schema_message(err) -> str:
+    key = _key(err.absolute_path)
+    v, val = err.validator, err.validator_value
+    inst = err.instance
+    if v == "additionalProperties":
+        allowed = sorted(err.schema.get("properties", {}))
+        extra = sorted(set(inst) - set(allowed)) if isinstance(inst, dict) else []
+        return (f"config key '{key}': unknown key(s) {extra}; allowed keys: {allowed}")
+    if v == "required":
+        return f"config key '{key}': {err.message}"
+    if v in ("exclusiveMinimum", "minimum", "maximum", "exclusiveMaximum"):
+        op = {"exclusiveMinimum": ">", "minimum": ">=", "maximum": "<=",
+              "exclusiveMaximum": "<"}[v]
+        return f"config key '{key}' = {inst!r}: must be {op} {val}"
+    if v == "type":
+        return f"config key '{key}' = {inst!r}: must be of type {val}"
+    if v == "enum":
+        return f"config key '{key}' = {inst!r}: must be one of {val}"
+    return f"config key '{key}' = {inst!r}: {err.message}"
+
+
+def _schema_errors(config: dict, schema_path: Path) -> list[str]:
+    import jsonschema
+
+    schema = yaml.safe_load(Path(schema_path).read_text())
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = []
+    for err in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))):
+        # allOf/anyOf wrap the useful error; report the innermost ones.
+        leaves = list(err.context) or [err]
+        for leaf in leaves:
+            if leaf.absolute_path == err.absolute_path and leaf is not err:
+                leaf.absolute_path.extendleft(reversed(list(err.absolute_path)))
+            errors.append(_schema_message(leaf))
+    return errors
+
+
+def _walk_numbers(node: Any, path: tuple = ()):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _walk_numbers(v, path + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _walk_numbers(v, path + (i,))
+    elif isinstance(node, float | int) and not isinstance(node, bool):
+        yield path, node
+
+
+def _unit_errors(config: dict) -> list[str]:
+    errors = []
+
+    def expect(path: tuple, entry: dict, unit: str):
+        if entry.get("unit") != unit:
+            errors.append(f"config key '{_key(path + ('unit',))}' = {entry.get('unit')!r}: "
+                          f"must be {unit!r}")
+
+    for section in ("rocket",):
+        for name, entry in config.get(section, {}).items():
+            expect((section, name), entry, FIELD_SPECS[name].unit)
+    for fp, block in config.get("feature_points", {}).items():
+        for name, entry in block.items():
+            if name != "description":
+                expect(("feature_points", fp, name), entry, FIELD_SPECS[name].unit)
+    for name, entry in config.get("initial_state", {}).items():
+        want = INITIAL_STATE_UNITS[name]
+        if want == "angle":
+            if entry.get("unit") not in ANGLE_UNITS:
+                errors.append(f"config key 'initial_state.{name}.unit' = {entry.get('unit')!r}: "
+                              f"must be one of {sorted(ANGLE_UNITS)}")
+        else:
+            expect(("initial_state", name), entry, want)
+    if config.get("divergence_bound", {}).get("unit") != "deg":
+        errors.append(f"config key 'divergence_bound.unit' = "
+                      f"{config.get('divergence_bound', {}).get('unit')!r}: must be 'deg'")
+    for study, block in config.get("studies", {}).items():
+        for key, entry in block.items():
+            if key in SETTING_UNITS:
+                expect(("studies", study, key), entry, SETTING_UNITS[key])
+        for case, spec in block.get("cases", {}).items():
+            for key, entry in spec.items():
+                if key in SETTING_UNITS and isinstance(entry, dict):
+                    expect(("studies", study, "cases", case, key), entry, SETTING_UNITS[key])
+    return errors
+
+
+def _reference_errors(config: dict) -> list[str]:
+    errors = []
+    fps = sorted(config.get("feature_points", {}))
+    for study, block in config.get("studies", {}).items():
+        for case, spec in block.get("cases", {}).items():
+            refs = [("feature_point", spec.get("feature_point"))]
+            refs += [(f"checks.{i}.feature_point", c.get("feature_point"))
+                     for i, c in enumerate(spec.get("checks", []))]
+            for key, fp in refs:
+                if fp is not None and fp not in fps:
+                    errors.append(f"config key 'studies.{study}.cases.{case}.{key}' = {fp!r}: "
+                                  f"must be one of the feature points {fps}")
+            if study == "equilibrium_branch" and "step" in spec and "max" in spec:
+                if spec["step"]["value"] > spec["max"]["value"]:
+                    errors.append(f"config key 'studies.{study}.cases.{case}.step.value' = "
+                                  f"{spec['step']['value']!r}: must be <= max ({spec['max']['value']})")
+    sample = config.get("studies", {}).get("phase_trajectories")
+    if sample and sample["sample_interval"]["value"] > sample["duration"]["value"]:
+        errors.append(f"config key 'studies.phase_trajectories.sample_interval.value' = "
+                      f"{sample['sample_interval']['value']!r}: must be <= duration "
+                      f"({sample['duration']['value']} s)")
+    return errors
+
+
+def validate(config: dict, schema_path: str | Path | None = None) -> dict:
+    """Check ``config`` completely; return it unchanged or raise :class:`ConfigError`.
+
+    All problems found are reported together, one per line.
+    """
+    if not isinstance(config, dict):
+        raise ConfigError(f"configuration must be a mapping, got {type(config).__name__}")
+    errors = [f"config key '{_key(path)}' = {value!r}: must be a finite number"
+              for path, value in _walk_numbers(config) if not math.isfinite(value)]
+    errors += _schema_errors(config, schema_path or default_schema_path())
+    if not errors:
+        errors += _unit_errors(config) + _reference_errors(config)
+    if not errors:
+        for fp in config["feature_points"]:
+            try:
+                parameters_for(config, fp)
+            except ParameterError as exc:
+                errors.append(f"feature point '{fp}': {exc}")
+    if errors:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(dict.fromkeys(errors)))
+    return config
+
+
+def load_config(path: str | Path, schema_path: str | Path | None = None) -> dict:
+    """Read a YAML configuration file and :func:`validate` it."""
+    try:
+        config = yaml.safe_load(Path(path).read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
+    return validate(config, schema_path)
+
+
+# -- building model inputs -------------------------------------------------------
+
+def parameters_for(config: dict, feature_point: str, **overrides: Any) -> RocketParameters:
+    """The :class:`RocketParameters` of one feature point, with optional overrides.
+
+    The feature point's entries override the shared ``rocket`` block; the damping
+    length follows ``options.damping_length``.
+    """
+    if feature_point not in config["feature_points"]:
+        raise ConfigError(f"feature point {feature_point!r}: must be one of "
+                          f"{sorted(config['feature_points'])}")
+    values: dict[str, Any] = {k: e["value"] for k, e in config["rocket"].items()}
+    values.update({k: e["value"] for k, e in config["feature_points"][feature_point].items()
+                   if k != "description"})
+    options = config["options"]
+    values.update(overrides)
+    if "damping_length" not in overrides:
+        ell = values["length"]
+        values["damping_length"] = (ell if options["damping_length"] == "length"
+                                    else ell * values["diameter"])
+    return RocketParameters(**values, lift_wind=options["lift_wind"])
+
+
+def initial_state(config: dict) -> np.ndarray:
+    """Initial state ``(δ1, δ2, ωη, ωζ)`` [rad, rad, rad/s, rad/s]."""
+    s = config["initial_state"]
+    out = []
+    for name in ("delta1", "delta2", "omega_eta", "omega_zeta"):
+        factor = ANGLE_UNITS.get(s[name]["unit"], 1.0)
+        out.append(s[name]["value"] * factor)
+    return np.array(out)
+
+
+def divergence_bound(config: dict) -> float:
+    """Bound on the total angle of attack beyond which motion is divergent [rad]."""
+    return math.radians(config["divergence_bound"]["value"])
+
+
+def case_slice(config: dict, study: str, case: str) -> dict:
+    """The self-contained configuration of one job: everything ``study``/``case`` reads.
+
+    It keeps the shared blocks, only the feature points the case refers to, the study's
+    settings and only this case.
+    """
+    if study not in config.get("studies", {}):
+        raise ConfigError(f"study {study!r}: not in the configuration (have "
+                          f"{sorted(config.get('studies', {}))})")
+    block = config["studies"][study]
+    if case not in block["cases"]:
+        raise ConfigError(f"case {case!r} of study {study!r}: not in the configuration "
+                          f"(have {sorted(block['cases'])})")
+    spec = block["cases"][case]
+    fps = {spec["feature_point"]} if "feature_point" in spec else set(config["feature_points"])
+    if study == "calibration":
+        fps = set(config["feature_points"])
+    out = {k: copy.deepcopy(config[k]) for k in ("rocket", "options", "initial_state",
+                                                  "divergence_bound")}
+    out["feature_points"] = {fp: copy.deepcopy(config["feature_points"][fp]) for fp in sorted(fps)}
+    settings = {k: copy.deepcopy(v) for k, v in block.items() if k != "cases"}
+    out["study"] = {"name": study, "case": case, "settings": settings,
+                    "spec": copy.deepcopy(spec)}
+    return out
+
+
+def slice_sha256(slice_: dict) -> str:
+    """SHA-256 of a configuration slice in canonical JSON (sorted keys)."""
+    text = json.dumps(slice_, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode()).hexdigest()
