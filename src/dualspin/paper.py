@@ -1,0 +1,31 @@
+"""The paper's own numbers, from the one data file that tests, CI and the report read.
+
+``data/paper_claims.csv`` holds one row per claim id of ``PAPER.md``: the section, the
+statement, the printed value (empty where the paper gives none), its unit, the
+tolerance (``abs`` in the unit, or ``rel`` as a fraction) and what the model is
+expected to do: ``reproduce`` (CI enforces the tolerance or the check) or
+``deviate`` (MODEL.md/PAPER.md explain why; reported, not enforced).
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+
+import pandas as pd
+
+__all__ = ["paper_claims", "EXPECTATIONS", "TOLERANCE_KINDS"]
+
+EXPECTATIONS = ("reproduce", "deviate")
+TOLERANCE_KINDS = ("abs", "rel", "check")
+
+
+def paper_claims() -> pd.DataFrame:
+    """The paper's claims, indexed by claim id."""
+    with resources.files("dualspin.data").joinpath("paper_claims.csv").open() as fh:
+        df = pd.read_csv(fh, dtype={"note": str}, keep_default_na=True)
+    df["note"] = df["note"].fillna("")
+    bad = ~df["expect"].isin(EXPECTATIONS) | ~df["tolerance_kind"].isin(TOLERANCE_KINDS)
+    if bad.any() or df["claim"].duplicated().any():
+        raise ValueError("paper_claims.csv: bad expect/tolerance_kind or duplicate claim ids: "
+                         f"{df.loc[bad | df['claim'].duplicated(), 'claim'].tolist()}")
+    return df.set_index("claim")

@@ -1,0 +1,108 @@
+"""The reproduction table: every claim of the paper beside what the pipeline computed.
+
+Columns (PAPER.md): ``claim, paper, reproduced, unit, abs_diff, rel_diff, tolerance,
+verdict, note``, followed by ``expect`` and ``statement`` from the paper data file.
+
+Verdicts:
+
+* ``reproduced`` / ``deviates`` — a numeric claim within / outside its tolerance, or
+  a qualitative check (``tolerance_kind = check``) that holds / fails;
+* ``recorded`` — a computed quantity with no paper value and no check;
+* ``pending`` — a claim of the paper that no configured study computes yet.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from .paper import paper_claims
+
+__all__ = ["collect_claims", "reproduction_table", "failed_claims", "COLUMNS"]
+
+COLUMNS = ["claim", "paper", "reproduced", "unit", "abs_diff", "rel_diff", "tolerance",
+           "verdict", "note", "expect", "statement"]
+
+
+def collect_claims(datasets: Iterable[xr.Dataset]) -> pd.DataFrame:
+    """Concatenate the ``claim_*`` variables of the study Datasets (indexed by claim id)."""
+    frames = []
+    for ds in datasets:
+        if "claim" not in ds.dims:
+            continue
+        frames.append(pd.DataFrame({
+            "claim": [str(c) for c in ds["claim"].values],
+            "reproduced": ds["claim_value"].values.astype(float),
+            "unit": [str(u) for u in ds["claim_unit"].values],
+            "passed": ds["claim_pass"].values.astype(float),
+            "study_note": [str(n) for n in ds["claim_note"].values],
+        }))
+    if not frames:
+        return pd.DataFrame(columns=["reproduced", "unit", "passed", "study_note"],
+                            index=pd.Index([], name="claim"))
+    df = pd.concat(frames, ignore_index=True)
+    dup = df["claim"][df["claim"].duplicated()].tolist()
+    if dup:
+        raise ValueError(f"claims computed by more than one study: {dup}")
+    return df.set_index("claim")
+
+
+def _tolerance_text(value: float, kind: str, unit: str) -> str:
+    if kind == "abs":
+        return f"±{value:g} {unit}"
+    if kind == "rel":
+        return f"±{100 * value:g} %"
+    return "check" if kind == "check" else ""
+
+
+def _verdict(paper: float, reproduced: float, passed: float, tol: float, kind: str) -> str:
+    if not np.isfinite(reproduced) and not np.isfinite(passed):
+        return "pending"
+    if kind == "check" or (not np.isfinite(paper) and np.isfinite(passed)):
+        return "reproduced" if passed == 1.0 else "deviates"
+    if not np.isfinite(paper):
+        return "recorded"
+    if not np.isfinite(reproduced):
+        return "deviates"
+    diff = abs(reproduced - paper)
+    limit = tol if kind == "abs" else tol * abs(paper)
+    return "reproduced" if diff <= limit * (1 + 1e-12) else "deviates"
+
+
+def reproduction_table(claims: pd.DataFrame, paper: pd.DataFrame | None = None) -> pd.DataFrame:
+    """Join computed claims with the paper's (every paper claim gets a row)."""
+    paper = paper_claims() if paper is None else paper
+    ids = list(paper.index) + [c for c in claims.index if c not in paper.index]
+    rows = []
+    for cid in ids:
+        p = paper.loc[cid] if cid in paper.index else None
+        c = claims.loc[cid] if cid in claims.index else None
+        pv = float(p["paper"]) if p is not None else np.nan
+        rv = float(c["reproduced"]) if c is not None else np.nan
+        passed = float(c["passed"]) if c is not None else np.nan
+        kind = str(p["tolerance_kind"]) if p is not None else ""
+        tol = float(p["tolerance"]) if p is not None and np.isfinite(p["tolerance"]) else np.nan
+        unit = str(p["unit"]) if p is not None else str(c["unit"])
+        abs_diff = rv - pv if np.isfinite(pv) and np.isfinite(rv) else np.nan
+        rel_diff = abs_diff / abs(pv) if np.isfinite(abs_diff) and pv != 0 else np.nan
+        notes = [n for n in ((c["study_note"] if c is not None else ""),
+                             (p["note"] if p is not None else "")) if n]
+        rows.append({
+            "claim": cid, "paper": pv, "reproduced": rv, "unit": unit,
+            "abs_diff": abs_diff, "rel_diff": rel_diff,
+            "tolerance": _tolerance_text(tol, kind, unit) if p is not None else "",
+            "verdict": _verdict(pv, rv, passed, tol, kind),
+            "note": "; ".join(notes),
+            "expect": str(p["expect"]) if p is not None else "",
+            "statement": str(p["statement"]) if p is not None else "",
+        })
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def failed_claims(table: pd.DataFrame, *, strict: bool = False) -> pd.DataFrame:
+    """Rows the paper expects to reproduce that deviate (and, if ``strict``, are pending)."""
+    bad = {"deviates", "pending"} if strict else {"deviates"}
+    return table[(table["expect"] == "reproduce") & table["verdict"].isin(bad)]

@@ -1,0 +1,77 @@
+"""Table 3: Jacobian eigenvalues and the type of the equilibrium under a steady wind."""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ..engine import classify_equilibrium, newton_equilibrium, sorted_eigenvalues
+from .common import DEG, ClaimSet, parameters_from_slice, rocket_system, wind_tag
+
+__all__ = ["equilibrium_eigenvalues", "eigen_modes"]
+
+
+def eigen_modes(eigenvalues: np.ndarray) -> np.ndarray:
+    """Upper members of the complex pairs, largest frequency first (``mode 1``)."""
+    ev = np.asarray(eigenvalues)
+    upper = ev[ev.imag > 0]
+    return upper[np.argsort(-upper.imag)]
+
+
+def equilibrium_eigenvalues(slice_: dict, progress=None) -> xr.Dataset:
+    """Equilibrium, eigenvalues, modes and classification for one wind case.
+
+    Claims: ``eig.<fp>.<wind>.mode<k>.re|im`` [1/s, rad/s] and ``eig.<fp>.<wind>.class``
+    (passes when the equilibrium is a stable focus, as the paper finds for every case).
+    """
+    spec = slice_["study"]["spec"]
+    fp, wy, wz = spec["feature_point"], float(spec["wy2"]), float(spec["wz2"])
+    p = parameters_from_slice(slice_, wy2=wy, wz2=wz)
+    system = rocket_system()
+    x_eq, iters = newton_equilibrium(system, p, np.zeros(4))
+    ev = sorted_eigenvalues(system.jacobian(x_eq, p))
+    kind = classify_equilibrium(ev)
+    modes = eigen_modes(ev)
+    if progress:
+        progress(f"{fp} wy2={wy:g} wz2={wz:g} m/s: {kind}, Newton {iters} iterations")
+
+    prefix = f"eig.{fp.lower()}.{wind_tag(wy, wz)}"
+    claims = ClaimSet()
+    for k, lam in enumerate(modes, start=1):
+        claims.add(f"{prefix}.mode{k}.re", lam.real, "s-1", note="real part of the pair")
+        claims.add(f"{prefix}.mode{k}.im", lam.imag, "rad s-1", note="frequency of the pair")
+    claims.add(f"{prefix}.class", float(kind == "stable focus"), "1",
+               passed=kind == "stable focus", note=f"equilibrium is a {kind}")
+
+    eig = np.arange(ev.size)
+    mode = np.arange(1, modes.size + 1)
+    ds = xr.Dataset(
+        {
+            "equilibrium": ("state", x_eq, {"long_name": "equilibrium state (delta1, delta2 "
+                                            "[rad]; omega_eta, omega_zeta [rad/s])",
+                                            "units": "rad or rad s-1 (see state)"}),
+            "delta1_eq_deg": ((), x_eq[0] * DEG, {"long_name": "pitch angle of attack at "
+                                                  "equilibrium", "units": "deg"}),
+            "delta2_eq_deg": ((), x_eq[1] * DEG, {"long_name": "yaw angle of attack at "
+                                                  "equilibrium", "units": "deg"}),
+            "eig_real": ("eig", ev.real, {"long_name": "real part of Jacobian eigenvalue",
+                                          "units": "s-1"}),
+            "eig_imag": ("eig", ev.imag, {"long_name": "imaginary part of Jacobian eigenvalue",
+                                          "units": "rad s-1"}),
+            "mode_damping": ("mode", modes.real, {"long_name": "real part of complex pair "
+                                                  "(mode 1 = larger frequency)", "units": "s-1"}),
+            "mode_frequency": ("mode", modes.imag, {"long_name": "imaginary part of complex "
+                                                    "pair", "units": "rad s-1"}),
+            "classification": ((), kind, {"long_name": "type of the equilibrium", "units": "1"}),
+            "newton_iterations": ((), iters, {"long_name": "Newton iterations", "units": "1"}),
+        },
+        coords={
+            "state": ("state", list(system.state_names), {"long_name": "state component"}),
+            "eig": ("eig", eig, {"long_name": "eigenvalue index (decreasing imaginary part)"}),
+            "mode": ("mode", mode, {"long_name": "oscillation mode"}),
+            "wy2": ((), wy, {"long_name": "vertical wind w_y2", "units": "m s-1"}),
+            "wz2": ((), wz, {"long_name": "lateral wind w_z2", "units": "m s-1"}),
+        },
+        attrs={"feature_point": fp, "case": slice_["study"]["case"]},
+    )
+    return xr.merge([ds, claims.to_dataset()], combine_attrs="override")

@@ -1,0 +1,119 @@
+"""Fig. 4: the equilibrium branch versus one wind component, by Newton continuation.
+
+Along the branch ``x*(w)`` the study records the eigenvalues and type of every
+point, the air-relative total angle of attack (zero when the rocket has turned
+fully into the wind), and a least-squares line through the origin
+``δ_i*(w) ≈ k_i w``: its slope ``k_i`` [deg/(m/s)] and the largest departure
+``max |δ_i* − k_i w|`` [deg] measure how linear the response is.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ..engine import classify_equilibrium, continue_equilibrium, sorted_eigenvalues
+from ..model import total_angle_of_attack
+from .common import DEG, ClaimSet, parameters_from_slice, rocket_system
+
+__all__ = ["equilibrium_branch", "line_through_origin"]
+
+# The response counts as "about linear" when the departure from the straight line
+# stays below this fraction of the largest offset along the branch.
+LINEARITY_FRACTION = 0.02
+
+
+def line_through_origin(w: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """Least-squares slope ``k`` of ``y ≈ k w`` and the largest residual ``max |y − k w|``."""
+    k = float(np.dot(w, y) / np.dot(w, w))
+    return k, float(np.max(np.abs(y - k * w)))
+
+
+def _air_relative_angle(x: np.ndarray, p, component: str, w: np.ndarray) -> np.ndarray:
+    """Angle between the rocket axis and the air-relative velocity [rad]."""
+    wy = w if component == "wy2" else 0.0
+    wz = w if component == "wz2" else 0.0
+    c1, s1, c2, s2 = np.cos(x[:, 0]), np.sin(x[:, 0]), np.cos(x[:, 1]), np.sin(x[:, 1])
+    u = p.speed - p.wx2
+    vrx = u * c1 * c2 - wy * s1 * c2 - wz * s2
+    vr = np.sqrt(u * u + wy * wy + wz * wz)
+    return np.arccos(np.clip(vrx / vr, -1.0, 1.0))
+
+
+def equilibrium_branch(slice_: dict, progress=None) -> xr.Dataset:
+    """Follow the equilibrium from calm air to ``max`` in steps of ``step`` of one component.
+
+    Claims: ``equilibrium.slope.<fp>.<wy|wz>`` — the slope of the angle the wind acts
+    on (δ1 for w_y2, δ2 for w_z2) [deg/(m/s)]; passes when it is negative (the rocket
+    turns into the wind) and the branch is linear within ``LINEARITY_FRACTION``.
+    """
+    spec = slice_["study"]["spec"]
+    fp, comp = spec["feature_point"], spec["component"]
+    w_max, step = float(spec["max"]["value"]), float(spec["step"]["value"])
+    n = int(round(w_max / step))
+    w = np.linspace(0.0, n * step, n + 1)
+    p = parameters_from_slice(slice_)
+    system = rocket_system()
+    branch = continue_equilibrium(system, p, comp, w, np.zeros(4))
+    x = branch.state
+    pw = [system.with_parameter(p, comp, wi) for wi in w]
+    ev = np.array([sorted_eigenvalues(system.jacobian(xi, pi)) for xi, pi in zip(x, pw)])
+    kinds = np.array([classify_equilibrium(e) for e in ev], dtype=object)
+
+    delta_deg = x[:, :2] * DEG
+    fits = [line_through_origin(w[1:], delta_deg[1:, i]) for i in range(2)]
+    acted = 0 if comp == "wy2" else 1
+    slope, departure = fits[acted]
+    span = float(np.max(np.abs(delta_deg[:, acted])))
+    linear = departure <= LINEARITY_FRACTION * span
+    if progress:
+        progress(f"{fp} {comp} 0..{w[-1]:g} m/s: {w.size} points, slope {slope:.5f} deg/(m/s)")
+    tag = "wy" if comp == "wy2" else "wz"
+    claims = ClaimSet()
+    claims.add(f"equilibrium.slope.{fp.lower()}.{tag}", slope, "deg/(m s-1)",
+               passed=slope < 0 and linear,
+               note=(f"delta{acted + 1} slope; largest departure from the line "
+                     f"{departure:.3g} deg = {departure / span:.2%} of the {span:.3g} deg offset; "
+                     f"{'all' if np.all(kinds == 'stable focus') else 'not all'} points stable foci"))
+
+    ds = xr.Dataset(
+        {
+            "delta1_eq": ("wind", delta_deg[:, 0], {"long_name": "pitch angle of attack at "
+                                                    "equilibrium", "units": "deg"}),
+            "delta2_eq": ("wind", delta_deg[:, 1], {"long_name": "yaw angle of attack at "
+                                                    "equilibrium", "units": "deg"}),
+            "omega_eta_eq": ("wind", x[:, 2], {"long_name": "transverse rate omega_eta at "
+                                               "equilibrium", "units": "rad s-1"}),
+            "omega_zeta_eq": ("wind", x[:, 3], {"long_name": "transverse rate omega_zeta at "
+                                                "equilibrium", "units": "rad s-1"}),
+            "total_aoa_eq": ("wind", total_angle_of_attack(x[:, 0], x[:, 1]) * DEG,
+                             {"long_name": "total angle of attack at equilibrium",
+                              "units": "deg"}),
+            "air_relative_aoa_eq": ("wind", _air_relative_angle(x, p, comp, w) * DEG,
+                                    {"long_name": "angle between axis and air-relative "
+                                                  "velocity at equilibrium", "units": "deg"}),
+            "eig_real": (("wind", "eig"), ev.real, {"long_name": "real part of Jacobian "
+                                                    "eigenvalue", "units": "s-1"}),
+            "eig_imag": (("wind", "eig"), ev.imag, {"long_name": "imaginary part of Jacobian "
+                                                    "eigenvalue", "units": "rad s-1"}),
+            "classification": ("wind", kinds, {"long_name": "type of the equilibrium",
+                                               "units": "1"}),
+            "newton_iterations": ("wind", branch.iterations, {"long_name": "Newton "
+                                                              "iterations of the corrector",
+                                                              "units": "1"}),
+            "slope": ("angle", [fits[0][0], fits[1][0]],
+                      {"long_name": "least-squares slope of delta_i through the origin",
+                       "units": "deg/(m s-1)"}),
+            "max_departure": ("angle", [fits[0][1], fits[1][1]],
+                              {"long_name": "largest departure of delta_i from the fitted line",
+                               "units": "deg"}),
+        },
+        coords={
+            "wind": ("wind", w, {"long_name": f"wind component {comp}", "units": "m s-1"}),
+            "eig": ("eig", np.arange(ev.shape[1]), {"long_name": "eigenvalue index "
+                                                    "(decreasing imaginary part)"}),
+            "angle": ("angle", ["delta1", "delta2"], {"long_name": "angle of attack"}),
+        },
+        attrs={"feature_point": fp, "case": slice_["study"]["case"], "wind_component": comp},
+    )
+    return xr.merge([ds, claims.to_dataset()], combine_attrs="override")

@@ -1,0 +1,82 @@
+"""Fig. 3: phase trajectories under steady winds, each against the no-wind trajectory.
+
+Every run starts from the configured initial state with the wind present from t = 0.
+Besides the sampled state the study stores, per run, the equilibrium the motion
+settles towards, the centre and half-range of δ1 and δ2 over the whole window
+(the quantities the paper reads off its figure), and the divergence status.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from .. import config as cfg
+from ..engine import NewtonError, integrate, newton_equilibrium
+from ..model import total_angle_of_attack
+from .common import DEG, parameters_from_slice, rocket_system
+
+__all__ = ["phase_trajectories"]
+
+
+def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
+    """Integrate the no-wind reference and every wind set of the case."""
+    spec, settings = slice_["study"]["spec"], slice_["study"]["settings"]
+    t_end = float(settings["duration"]["value"])
+    dt = float(settings["sample_interval"]["value"])
+    winds = [{"wx2": 0.0, "wy2": 0.0, "wz2": 0.0}]
+    winds += [{"wx2": float(w.get("wx2", 0.0)), "wy2": float(w["wy2"]), "wz2": float(w["wz2"])}
+              for w in spec["winds"]]
+    x0 = cfg.initial_state(slice_)
+    system = rocket_system(cfg.divergence_bound(slice_))
+
+    runs = []
+    for k, wind in enumerate(winds):
+        p = parameters_from_slice(slice_, **wind)
+        traj = integrate(system, p, x0, t_end, dt)
+        try:
+            x_eq, _ = newton_equilibrium(system, p, np.zeros(4))
+        except NewtonError:
+            x_eq = np.full(4, np.nan)   # no equilibrium near the origin: recorded as NaN
+        runs.append((traj, x_eq))
+        if progress:
+            status = (f"diverged at t = {traj.t_diverged:.3f} s" if traj.diverged else "bounded")
+            progress(f"run {k + 1}/{len(winds)} wy2={wind['wy2']:g} wz2={wind['wz2']:g} m/s: {status}")
+
+    time = runs[0][0].time
+    state = np.stack([r[0].state for r in runs])            # (run, time, 4)
+    eq = np.stack([r[1] for r in runs])
+    d1, d2 = state[..., 0] * DEG, state[..., 1] * DEG
+    with np.errstate(all="ignore"):
+        centre = np.stack([(np.nanmax(a, axis=1) + np.nanmin(a, axis=1)) / 2 for a in (d1, d2)], -1)
+        half_range = np.stack([(np.nanmax(a, axis=1) - np.nanmin(a, axis=1)) / 2 for a in (d1, d2)], -1)
+    attrs = lambda name, unit: {"long_name": name, "units": unit}  # noqa: E731
+    return xr.Dataset(
+        {
+            "delta1": (("run", "time"), d1, attrs("pitch angle of attack delta1", "deg")),
+            "delta2": (("run", "time"), d2, attrs("yaw angle of attack delta2", "deg")),
+            "omega_eta": (("run", "time"), state[..., 2], attrs("transverse rate omega_eta", "rad s-1")),
+            "omega_zeta": (("run", "time"), state[..., 3], attrs("transverse rate omega_zeta", "rad s-1")),
+            "total_aoa": (("run", "time"), total_angle_of_attack(state[..., 0], state[..., 1]) * DEG,
+                          attrs("total angle of attack", "deg")),
+            "delta1_eq": ("run", eq[:, 0] * DEG, attrs("equilibrium pitch angle of attack", "deg")),
+            "delta2_eq": ("run", eq[:, 1] * DEG, attrs("equilibrium yaw angle of attack", "deg")),
+            "centre": (("run", "angle"), centre, attrs("mid-range of the angle over the window", "deg")),
+            "half_range": (("run", "angle"), half_range,
+                           attrs("half of the range of the angle over the window", "deg")),
+            "diverged": ("run", np.array([r[0].diverged for r in runs], dtype=np.int8),
+                         attrs("1 if the total angle of attack exceeded the bound", "1")),
+            "t_diverged": ("run", np.array([r[0].t_diverged for r in runs]),
+                           attrs("time of divergence (NaN if bounded)", "s")),
+        },
+        coords={
+            "time": ("time", time, attrs("time since the wind step", "s")),
+            "run": ("run", np.arange(len(winds)), {"long_name": "run index (0 = no wind)"}),
+            "wy2": ("run", [w["wy2"] for w in winds], attrs("vertical wind w_y2", "m s-1")),
+            "wz2": ("run", [w["wz2"] for w in winds], attrs("lateral wind w_z2", "m s-1")),
+            "angle": ("angle", ["delta1", "delta2"], {"long_name": "angle of attack"}),
+        },
+        attrs={"feature_point": spec["feature_point"], "case": slice_["study"]["case"],
+               "initial_state": str(x0.tolist()),
+               "integrator": "scipy DOP853, rtol 1e-10, atol 1e-12"},
+    )

@@ -1,0 +1,136 @@
+"""The linear studies against the paper: Table 3, equilibrium slopes, calibration, trajectories."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+
+from dualspin import config as cfg
+from dualspin.paper import paper_claims
+from dualspin.reproduction import collect_claims, reproduction_table
+from dualspin.studies import (calibrate, equilibrium_branch, equilibrium_eigenvalues,
+                              phase_trajectories)
+from dualspin.studies.calibration import _fit, _Model, sensitivity, table3_entries
+
+
+@pytest.fixture(scope="module")
+def table3_rows(config):
+    datasets = [equilibrium_eigenvalues(cfg.case_slice(config, "eigenvalues", case))
+                for case in config["studies"]["eigenvalues"]["cases"]]
+    table = reproduction_table(collect_claims(datasets))
+    return table[table["claim"].str.match(r"eig\.fp\d\.(wy|wz)")]
+
+
+def test_table3_reproduced_where_the_model_is_expected_to_fit(table3_rows):
+    expected = table3_rows[table3_rows["expect"] == "reproduce"]
+    numeric = expected[expected["claim"].str.endswith((".re", ".im"))]
+    assert len(numeric) == 18
+    re = numeric[numeric["claim"].str.endswith(".re")]
+    im = numeric[numeric["claim"].str.endswith(".im")]
+    assert np.all(np.abs(re["abs_diff"]) <= 0.01), re[["claim", "abs_diff"]]
+    assert np.all(np.abs(im["abs_diff"]) <= 0.03), im[["claim", "abs_diff"]]
+    assert set(expected["verdict"]) == {"reproduced"}
+
+
+def test_every_table3_equilibrium_is_a_stable_focus(table3_rows):
+    classes = table3_rows[table3_rows["claim"].str.endswith(".class")]
+    assert len(classes) == 6 and set(classes["verdict"]) == {"reproduced"}
+
+
+def test_equilibrium_branch_is_linear_and_into_the_wind(config):
+    for case, acted in (("fp1_wy", 0), ("fp2_wz", 1)):
+        ds = equilibrium_branch(cfg.case_slice(config, "equilibrium_branch", case))
+        slope = float(ds["slope"][acted])
+        assert slope < 0
+        assert float(ds["max_departure"][acted]) < 0.01 * abs(slope) * float(ds.wind.max())
+        assert set(ds["classification"].values) == {"stable focus"}
+        assert float(ds["claim_pass"][0]) == 1.0
+        # Weathercocking: the air-relative angle of attack stays far below the body angle.
+        assert float(ds["air_relative_aoa_eq"].max()) < 0.05 * float(ds["total_aoa_eq"].max())
+
+
+def test_equilibrium_slope_matches_the_small_angle_estimate(config):
+    """At small angles δ* ≈ −w/v (air-relative angle zero): −57.3/v deg per m/s."""
+    ds = equilibrium_branch(cfg.case_slice(config, "equilibrium_branch", "fp1_wy"))
+    v = config["feature_points"]["FP1"]["speed"]["value"]
+    assert float(ds["slope"][0]) == pytest.approx(-np.degrees(1.0 / v), rel=1e-3)
+
+
+@pytest.fixture(scope="module")
+def calibration(config):
+    return calibrate(cfg.case_slice(config, "calibration", "table3"))
+
+
+def test_calibration_recovers_the_configured_mass_and_length(calibration, config):
+    for name in ("mass", "length"):
+        fitted = float(calibration["fitted"].sel(parameter=name))
+        sd = float(calibration["refit_sd"].sel(parameter=name))
+        configured = config["rocket"][name]["value"]
+        assert abs(fitted - configured) <= 3 * sd, (name, fitted, configured, sd)
+    # The rounding of Table 3 bounds the mass to a few tenths of a kilogram.
+    assert 0.02 < float(calibration["refit_sd"].sel(parameter="mass")) < 0.5
+    assert float(calibration["refit_sd"].sel(parameter="length")) < 0.005
+
+
+def test_calibration_checks_land_on_the_defaults(calibration):
+    for check in calibration["check"].values:
+        value = float(calibration["check_value"].sel(check=check))
+        sd = float(calibration["check_refit_sd"].sel(check=check))
+        assert abs(value - float(calibration["check_configured"].sel(check=check))) <= 3 * sd
+
+
+def test_calibration_residuals_cover_every_table3_number(calibration):
+    paper = paper_claims()
+    numeric = [c for c in paper.index if c.startswith("eig.") and c.endswith((".re", ".im"))
+               and np.isfinite(paper.loc[c, "paper"])]
+    assert sorted(calibration["entry"].values) == sorted(numeric)
+    used = calibration["used_in_fit"].values == 1
+    assert np.all(np.abs(calibration["residual"].values[used]) < 0.03)
+    excluded = set(calibration["entry"].values[~used])
+    assert excluded == {"eig.fp1.wy10wz10.mode1.re", "eig.fp1.wy10wz10.mode1.im"}
+
+
+def test_linearised_refits_agree_with_full_refits(config):
+    s = cfg.case_slice(config, "calibration", "table3")
+    entries = table3_entries(s["feature_points"])
+    model = _Model(s, entries, [("mass", None), ("length", None)])
+    target = np.array([e.value for e in entries])
+    used = np.ones(len(entries), bool)
+    best = _fit(model, target, used, model.default())
+    S = sensitivity(model, best)
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        eps = rng.uniform(-0.005, 0.005, target.size)
+        full = _fit(model, target + eps, used, best)
+        linear = best + np.linalg.lstsq(S, eps, rcond=None)[0]
+        np.testing.assert_allclose(linear, full, rtol=2e-4)
+
+
+def test_phase_trajectories_shift_and_amplitude(config):
+    ds = phase_trajectories(cfg.case_slice(config, "phase_trajectories", "fp1_wy"))
+    assert ds.sizes["run"] == 4 and not ds["diverged"].any()
+    centre = ds["centre"].sel(angle="delta1").values
+    half = ds["half_range"].sel(angle="delta1").values
+    # w_y2 moves the centre of the motion to negative δ1, in proportion to the wind...
+    assert np.all(np.diff(centre) < 0)
+    np.testing.assert_allclose(np.diff(centre), np.diff(centre)[0], rtol=0.1)
+    # ...and shrinks the δ1 amplitude (the paper's Fig. 3a reading).
+    assert np.all(np.diff(half) < 0)
+    # The motion converges towards the equilibrium of its wind.
+    last = ds["delta1"].isel(time=slice(-500, None)).mean("time").values
+    np.testing.assert_allclose(last, ds["delta1_eq"].values, atol=0.3)
+
+
+def test_divergent_trajectory_is_a_result_not_an_error(config):
+    c = copy.deepcopy(config)
+    c["feature_points"]["FP2"]["cm_alpha3"] = {"value": 60.0, "unit": "rad-3",
+                                               "provenance": "assumed", "source": "test"}
+    s = cfg.case_slice(c, "phase_trajectories", "fp2_wy")
+    s["study"]["spec"]["winds"] = [{"wy2": 60.0, "wz2": 0.0}]
+    ds = phase_trajectories(s)
+    assert int(ds["diverged"][1]) == 1
+    t = float(ds["t_diverged"][1])
+    assert 0 < t < 7.0
+    assert np.all(np.isnan(ds["delta1"][1].values[ds.time.values > t + 0.01]))
