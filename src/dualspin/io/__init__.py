@@ -1,0 +1,6 @@
+"""Layer 4: files — NetCDF with units and provenance."""
+
+from .netcdf import atomic_path, read_dataset, write_dataset
+from .provenance import code_version, provenance_attrs
+
+__all__ = ["write_dataset", "read_dataset", "atomic_path", "provenance_attrs", "code_version"]

@@ -1,0 +1,69 @@
+"""Where a result came from: package versions, git commit, code version, attributes."""
+
+from __future__ import annotations
+
+import contextlib
+import datetime as _dt
+import hashlib
+import subprocess
+import sys
+from importlib import metadata
+from pathlib import Path
+
+from .. import __version__
+
+__all__ = ["provenance_attrs", "package_versions", "git_commit", "code_version", "DOI",
+           "REFERENCE"]
+
+DOI = "https://doi.org/10.3390/aerospace12080675"
+REFERENCE = ("Chen, J.; Wang, L.; Yang, Z. Wind-Induced Responses of Nonlinear Angular Motion "
+             "for a Dual-Spin Rocket. Aerospace 2025, 12(8), 675. " + DOI)
+_PACKAGES = ("numpy", "scipy", "xarray", "pandas", "netCDF4", "matplotlib", "snakemake")
+
+
+def package_versions() -> str:
+    """``name=version`` of the Python and the scientific packages in use."""
+    out = [f"python={sys.version.split()[0]}", f"dualspin={__version__}"]
+    for name in _PACKAGES:
+        with contextlib.suppress(metadata.PackageNotFoundError):
+            out.append(f"{name}={metadata.version(name)}")
+    return " ".join(out)
+
+
+def git_commit() -> str:
+    """The commit of the source tree (``+dirty`` if modified), or ``unknown``."""
+    src = Path(__file__).resolve().parent
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=src, capture_output=True,
+                                text=True, timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=src,
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+        return commit + ("+dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def provenance_attrs(title: str, config_sha256: str, command: str = "") -> dict[str, str]:
+    """Global attributes every output file carries."""
+    now = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    return {
+        "title": title,
+        "source": f"dualspin {__version__}",
+        "references": REFERENCE,
+        "history": f"{now} created by dualspin {__version__}" + (f": {command}" if command else ""),
+        "config_sha256": config_sha256,
+        "git_commit": git_commit(),
+        "package_versions": package_versions(),
+        "Conventions": "CF-1.8",
+    }
+
+
+def code_version() -> str:
+    """SHA-256 over the package's source and data files: changes whenever the code does."""
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*")):
+        if path.suffix in (".py", ".csv", ".yaml") and "__pycache__" not in path.parts:
+            h.update(str(path.relative_to(root)).encode())
+            h.update(path.read_bytes())
+    return h.hexdigest()[:16]
