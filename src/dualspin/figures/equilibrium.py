@@ -1,0 +1,109 @@
+"""Paper Fig. 4: the equilibrium angles of attack versus the steady wind speed.
+
+One panel per feature point.  In each panel, for every wind component studied there,
+both equilibrium angles δ1* and δ2* [deg] against the wind speed [m/s]: solid for
+the angle the wind acts on (δ1 for w_y2, δ2 for w_z2), dashed for the cross-coupled
+one.  The legend, below each panel, gives the least-squares slope through the origin
+of every curve [deg/(m/s)].
+"""
+
+from __future__ import annotations
+
+import os
+
+import xarray as xr
+
+from . import style
+
+__all__ = ["equilibrium_branches", "format_slope"]
+
+REQUIRED = ("wind", "delta1_eq", "delta2_eq", "slope",
+            "attrs:feature_point", "attrs:wind_component")
+
+#: Wind component -> (the angle it acts on, its mathtext symbol, its line style).  The
+#: w_y2 and w_z2 branches mirror each other, so w_y2 is drawn as a broad band and w_z2
+#: as a thin marked line on top of it: both stay visible where they coincide.
+COMPONENTS = {
+    "wy2": ("delta1", r"$w_{y2}$", {"color": style.OKABE_ITO[0], "lw": 2.2, "zorder": 2}),
+    "wz2": ("delta2", r"$w_{z2}$", {"color": style.OKABE_ITO[1], "lw": 0.9, "zorder": 3,
+                                    "marker": "o", "mfc": "white", "ms": 3.5}),
+}
+ANGLE_SYMBOL = {"delta1": r"$\delta_1^*$", "delta2": r"$\delta_2^*$"}
+
+PANEL_HEIGHT = 3.2  # [inch]
+MARKERS_PER_CURVE = 10
+
+
+def format_slope(k: float) -> str:
+    """A slope [deg/(m/s)] to three significant digits, powers of ten in mathtext."""
+    mantissa, _, exponent = f"{k:.3g}".partition("e")
+    if not exponent:
+        return f"${mantissa}$"
+    return rf"${mantissa}\times10^{{{int(exponent)}}}$"
+
+
+def _group(datasets: list[xr.Dataset]) -> dict[str, list[xr.Dataset]]:
+    """Datasets by feature point (FP1 first), each group ordered w_y2 before w_z2."""
+    groups: dict[str, list[xr.Dataset]] = {}
+    for ds in datasets:
+        groups.setdefault(ds.attrs["feature_point"], []).append(ds)
+    order = list(COMPONENTS)
+    return {fp: sorted(groups[fp], key=lambda d: order.index(d.attrs["wind_component"]))
+            for fp in sorted(groups, key=style.feature_point_key)}
+
+
+def _draw_branch(ax, ds: xr.Dataset) -> None:
+    """δ1* and δ2* [deg] of one branch against its wind speed [m/s]."""
+    component = ds.attrs["wind_component"]
+    acted, symbol, line = COMPONENTS[component]
+    markevery = max(1, ds.sizes["wind"] // MARKERS_PER_CURVE)
+    for angle in ("delta1", "delta2"):
+        slope = float(ds.slope.sel(angle=angle))
+        ax.plot(ds.wind, ds[f"{angle}_eq"], linestyle="-" if angle == acted else "--",
+                markevery=markevery, **line,
+                label=f"{ANGLE_SYMBOL[angle]}, {symbol}: {format_slope(slope)}")
+
+
+def _draw_panel(ax, fp: str, group: list[xr.Dataset]) -> None:
+    """All branches of one feature point, with axis labels and legend."""
+    for ds in group:
+        _draw_branch(ax, ds)
+    ax.axhline(0.0, color="0.5", lw=0.5, zorder=0)
+    ax.set_xlabel("wind speed [m/s]")
+    ax.set_ylabel("equilibrium angle of attack [deg]")
+    ax.set_title(fp)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.17), ncols=2,
+              title="fitted slope [deg/(m/s)]", title_fontsize="small")
+
+
+def _validate(datasets: list[xr.Dataset]) -> None:
+    """Raise ValueError unless ``datasets`` are equilibrium branches, one per (FP, component)."""
+    if not datasets:
+        raise ValueError("equilibrium_branches: no datasets given (need at least one)")
+    seen = set()
+    for k, ds in enumerate(datasets):
+        style.require_variables(ds, REQUIRED, "equilibrium_branches", f"dataset {k}")
+        key = (ds.attrs["feature_point"], ds.attrs["wind_component"])
+        if key[1] not in COMPONENTS:
+            raise ValueError(f"equilibrium_branches: dataset {k} has wind_component "
+                             f"{key[1]!r}; expected one of {sorted(COMPONENTS)}")
+        if key in seen:
+            raise ValueError(f"equilibrium_branches: two datasets for {key[0]} {key[1]}")
+        seen.add(key)
+
+
+def equilibrium_branches(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:
+    """Fig. 4: equilibrium angles [deg] versus wind speed [m/s], one panel per feature point.
+
+    Writes ``out_base.png`` and ``out_base.svg``.
+    """
+    _validate(datasets)
+    groups = _group(datasets)
+    with style.styled():
+        width = style.PAGE_WIDTH if len(groups) > 1 else style.COLUMN_WIDTH
+        fig = style.new_figure(width, PANEL_HEIGHT)
+        axes = fig.subplots(1, len(groups), squeeze=False).ravel()
+        for k, (ax, (fp, group)) in enumerate(zip(axes, groups.items())):
+            _draw_panel(ax, fp, group)
+            style.panel_label(ax, k)
+        style.save(fig, out_base)
