@@ -50,6 +50,15 @@ def test_verdicts_follow_the_tolerances(a, b, check, verdicts):
     assert "d.pending" in set(failed_claims(table.reset_index(), strict=True)["claim"])
 
 
+@pytest.mark.parametrize("value, verdict", [(-0.3, "reproduced"), (0.2, "deviates")])
+def test_sign_claims_compare_directions_only(value, verdict):
+    paper = pd.DataFrame({"claim": ["s"], "section": "", "statement": "", "paper": [-1.0],
+                          "unit": "1", "tolerance": [np.nan], "tolerance_kind": ["sign"],
+                          "expect": ["reproduce"], "note": ""}).set_index("claim")
+    row = reproduction_table(_claims({"s": (value, np.nan)}), paper).iloc[0]
+    assert row["verdict"] == verdict and np.isnan(row["abs_diff"]) and row["tolerance"] == "sign"
+
+
 def test_table_has_the_paper_md_columns_in_order():
     table = reproduction_table(_claims({}), _paper())
     assert list(table.columns[:9]) == ["claim", "paper", "reproduced", "unit", "abs_diff",
@@ -60,7 +69,9 @@ def test_table_has_the_paper_md_columns_in_order():
 def test_paper_data_file_is_well_formed():
     paper = paper_claims()
     assert paper.index.is_unique
-    numeric = paper[paper["tolerance_kind"] != "check"]
+    numeric = paper[paper["tolerance_kind"].isin(["abs", "rel"])]
     assert np.all(numeric["tolerance"] > 0)
-    for prefix in ("eig.", "equilibrium.slope.", "hopf.", "thr.", "delta_"):
+    signs = paper[paper["tolerance_kind"] == "sign"]["paper"]
+    assert set(signs) <= {-1.0, 1.0}
+    for prefix in ("eig.", "equilibrium.slope.", "phase.", "hopf.", "thr.", "delta_"):
         assert any(c.startswith(prefix) for c in paper.index), prefix

@@ -118,6 +118,13 @@ def test_phase_trajectories_shift_and_amplitude(config):
     np.testing.assert_allclose(np.diff(centre), np.diff(centre)[0], rtol=0.1)
     # ...and shrinks the δ1 amplitude (the paper's Fig. 3a reading).
     assert np.all(np.diff(half) < 0)
+    # The same readings as claims, judged against the paper's directions.
+    table = reproduction_table(collect_claims([ds])).set_index("claim")
+    rows = table.loc[["phase.fp1_wy.delta1_centre_shift", "phase.fp1_wy.delta1_amplitude_change",
+                      "phase.fp1_wy.shift_linearity"]]
+    assert set(rows["verdict"]) == {"reproduced"}
+    assert rows.loc["phase.fp1_wy.delta1_centre_shift", "reproduced"] == pytest.approx(
+        (centre[-1] - centre[0]) / 15.0, rel=0.05)
     # The motion converges towards the equilibrium of its wind.
     last = ds["delta1"].isel(time=slice(-500, None)).mean("time").values
     np.testing.assert_allclose(last, ds["delta1_eq"].values, atol=0.3)

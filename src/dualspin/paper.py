@@ -2,7 +2,9 @@
 
 ``data/paper_claims.csv`` holds one row per claim id of ``PAPER.md``: the section, the
 statement, the printed value (empty where the paper gives none), its unit, the
-tolerance (``abs`` in the unit, or ``rel`` as a fraction) and what the model is
+tolerance (``abs`` in the unit, ``rel`` as a fraction, ``sign`` when the paper gives
+only a direction — the value is then ±1 — or ``check`` for a pass/fail test the study
+makes) and what the model is
 expected to do: ``reproduce`` (CI enforces the tolerance or the check) or
 ``deviate`` (MODEL.md/PAPER.md explain why; reported, not enforced).
 """
@@ -16,7 +18,7 @@ import pandas as pd
 __all__ = ["paper_claims", "EXPECTATIONS", "TOLERANCE_KINDS"]
 
 EXPECTATIONS = ("reproduce", "deviate")
-TOLERANCE_KINDS = ("abs", "rel", "check")
+TOLERANCE_KINDS = ("abs", "rel", "sign", "check")
 
 
 def paper_claims() -> pd.DataFrame:

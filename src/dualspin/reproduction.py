@@ -5,8 +5,9 @@ verdict, note``, followed by ``expect`` and ``statement`` from the paper data fi
 
 Verdicts:
 
-* ``reproduced`` / ``deviates`` — a numeric claim within / outside its tolerance, or
-  a qualitative check (``tolerance_kind = check``) that holds / fails;
+* ``reproduced`` / ``deviates`` — a numeric claim within / outside its tolerance, a
+  direction (``sign``) that agrees / disagrees, or a qualitative check (``check``)
+  that holds / fails;
 * ``recorded`` — a computed quantity with no paper value and no check;
 * ``pending`` — a claim of the paper that no configured study computes yet.
 """
@@ -55,7 +56,7 @@ def _tolerance_text(value: float, kind: str, unit: str) -> str:
         return f"±{value:g} {unit}"
     if kind == "rel":
         return f"±{100 * value:g} %"
-    return "check" if kind == "check" else ""
+    return kind if kind in ("check", "sign") else ""
 
 
 def _verdict(paper: float, reproduced: float, passed: float, tol: float, kind: str) -> str:
@@ -67,6 +68,8 @@ def _verdict(paper: float, reproduced: float, passed: float, tol: float, kind: s
         return "recorded"
     if not np.isfinite(reproduced):
         return "deviates"
+    if kind == "sign":
+        return "reproduced" if np.sign(reproduced) == np.sign(paper) else "deviates"
     diff = abs(reproduced - paper)
     limit = tol if kind == "abs" else tol * abs(paper)
     return "reproduced" if diff <= limit * (1 + 1e-12) else "deviates"
@@ -86,7 +89,8 @@ def reproduction_table(claims: pd.DataFrame, paper: pd.DataFrame | None = None) 
         kind = str(p["tolerance_kind"]) if p is not None else ""
         tol = float(p["tolerance"]) if p is not None and np.isfinite(p["tolerance"]) else np.nan
         unit = str(p["unit"]) if p is not None else str(c["unit"])
-        abs_diff = rv - pv if np.isfinite(pv) and np.isfinite(rv) else np.nan
+        numeric = np.isfinite(pv) and np.isfinite(rv) and kind != "sign"
+        abs_diff = rv - pv if numeric else np.nan
         rel_diff = abs_diff / abs(pv) if np.isfinite(abs_diff) and pv != 0 else np.nan
         notes = [n for n in ((c["study_note"] if c is not None else ""),
                              (p["note"] if p is not None else "")) if n]

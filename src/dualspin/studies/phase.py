@@ -2,8 +2,18 @@
 
 Every run starts from the configured initial state with the wind present from t = 0.
 Besides the sampled state the study stores, per run, the equilibrium the motion
-settles towards, the centre and half-range of δ1 and δ2 over the whole window
-(the quantities the paper reads off its figure), and the divergence status.
+settles towards, the centre (mid-range) and half-range of δ1 and δ2 over the whole
+window (the quantities the paper reads off its figure), and the divergence status.
+
+When a case varies a single wind component, the study states the paper's readings of
+Fig. 3 as claims on the angle that component acts on (δ1 for w_y2, δ2 for w_z2):
+
+* ``phase.<case>.<angle>_centre_shift`` — least-squares slope of the centre's shift
+  from the no-wind run against wind speed [deg/(m/s)];
+* ``phase.<case>.<angle>_amplitude_change`` — relative change of the half-range from
+  the no-wind run to the strongest wind [-];
+* ``phase.<case>.shift_linearity`` — largest relative departure of the shifts from
+  that straight line [-] (0 when the shift is proportional to the wind).
 """
 
 from __future__ import annotations
@@ -14,7 +24,7 @@ import xarray as xr
 from .. import config as cfg
 from ..engine import NewtonError, integrate, newton_equilibrium
 from ..model import total_angle_of_attack
-from .common import DEG, parameters_from_slice, rocket_system
+from .common import DEG, ClaimSet, parameters_from_slice, rocket_system
 
 __all__ = ["phase_trajectories"]
 
@@ -51,7 +61,7 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
         centre = np.stack([(np.nanmax(a, axis=1) + np.nanmin(a, axis=1)) / 2 for a in (d1, d2)], -1)
         half_range = np.stack([(np.nanmax(a, axis=1) - np.nanmin(a, axis=1)) / 2 for a in (d1, d2)], -1)
     attrs = lambda name, unit: {"long_name": name, "units": unit}  # noqa: E731
-    return xr.Dataset(
+    ds = xr.Dataset(
         {
             "delta1": (("run", "time"), d1, attrs("pitch angle of attack delta1", "deg")),
             "delta2": (("run", "time"), d2, attrs("yaw angle of attack delta2", "deg")),
@@ -80,3 +90,30 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
                "initial_state": str(x0.tolist()),
                "integrator": "scipy DOP853, rtol 1e-10, atol 1e-12"},
     )
+    claims = _single_component_claims(slice_["study"]["case"], winds, centre, half_range)
+    return xr.merge([ds, claims.to_dataset()], combine_attrs="override") if claims.ids else ds
+
+
+def _single_component_claims(case: str, winds: list[dict], centre: np.ndarray,
+                             half_range: np.ndarray) -> ClaimSet:
+    """The Fig. 3 readings for a case whose runs vary only w_y2 or only w_z2."""
+    claims = ClaimSet()
+    wy = np.array([w["wy2"] for w in winds[1:]])
+    wz = np.array([w["wz2"] for w in winds[1:]])
+    if np.any(wy) == np.any(wz):          # mixed winds (or none): no single axis to test
+        return claims
+    speed, k, name = (wy, 0, "delta1") if np.any(wy) else (wz, 1, "delta2")
+    shift = centre[1:, k] - centre[0, k]
+    slope = float(np.dot(speed, shift) / np.dot(speed, speed))
+    departure = float(np.max(np.abs(shift - slope * speed)) / np.max(np.abs(shift)))
+    strongest = int(np.argmax(np.abs(speed))) + 1
+    change = float(half_range[strongest, k] / half_range[0, k] - 1.0)
+    claims.add(f"phase.{case}.{name}_centre_shift", slope, "deg/(m s-1)",
+               note=f"mid-range of {name} over the window, shift from the no-wind run")
+    claims.add(f"phase.{case}.{name}_amplitude_change", change, "1",
+               note=f"half-range of {name}: {half_range[0, k]:.3g} deg without wind, "
+                    f"{half_range[strongest, k]:.3g} deg at {abs(speed[strongest - 1]):g} m/s")
+    claims.add(f"phase.{case}.shift_linearity", departure, "1",
+               note="largest departure of the centre shifts from a line through the origin, "
+                    "relative to the largest shift")
+    return claims
