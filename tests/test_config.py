@@ -49,6 +49,13 @@ def test_bad_values_are_named(config, schema_path, path, value, expected):
     assert expected in str(info.value)
 
 
+def test_calibration_check_of_a_flight_coefficient_needs_its_feature_point(config, schema_path):
+    c = copy.deepcopy(config)
+    c["studies"]["calibration"]["cases"]["table3"]["checks"] = [{"free": "cm_magnus"}]
+    with pytest.raises(cfg.ConfigError, match="freeing 'cm_magnus' needs a feature_point"):
+        cfg.validate(c, schema_path)
+
+
 def test_unknown_keys_are_named_with_the_allowed_ones(config, schema_path):
     c = _broken(config, ("feature_points", "FP1", "densty"), {"value": 1.0})
     with pytest.raises(cfg.ConfigError, match=r"'feature_points.FP1': unknown key\(s\) \['densty'\]"):

@@ -34,6 +34,9 @@ STUDIES = ("phase_trajectories", "equilibrium_branch", "eigenvalues", "calibrati
 ANGLE_UNITS = {"deg": math.pi / 180.0, "rad": 1.0}
 INITIAL_STATE_UNITS = {"delta1": "angle", "delta2": "angle", "omega_eta": "rad s-1",
                        "omega_zeta": "rad s-1"}
+#: Coefficients that belong to one flight condition (not to the airframe).
+FEATURE_POINT_KEYS = ("speed", "spin_rate", "cd", "cl_alpha", "density", "cm_alpha", "cm_q",
+                      "cm_magnus")
 SETTING_UNITS = {"duration": "s", "sample_interval": "s", "max": "m s-1", "step": "m s-1"}
 
 
@@ -147,6 +150,11 @@ def _reference_errors(config: dict) -> list[str]:
                 if fp is not None and fp not in fps:
                     errors.append(f"config key 'studies.{study}.cases.{case}.{key}' = {fp!r}: "
                                   f"must be one of the feature points {fps}")
+            for i, chk in enumerate(spec.get("checks", [])):
+                if chk["free"] in FEATURE_POINT_KEYS and "feature_point" not in chk:
+                    errors.append(f"config key 'studies.{study}.cases.{case}.checks.{i}' = "
+                                  f"{chk!r}: freeing {chk['free']!r} needs a feature_point "
+                                  f"(one of {fps})")
             if study == "equilibrium_branch" and "step" in spec and "max" in spec:
                 if spec["step"]["value"] > spec["max"]["value"]:
                     errors.append(f"config key 'studies.{study}.cases.{case}.step.value' = "

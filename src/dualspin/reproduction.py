@@ -53,7 +53,7 @@ def collect_claims(datasets: Iterable[xr.Dataset]) -> pd.DataFrame:
 
 def _tolerance_text(value: float, kind: str, unit: str) -> str:
     if kind == "abs":
-        return f"±{value:g} {unit}"
+        return f"±{value:g}" + ("" if unit == "1" else f" {unit}")
     if kind == "rel":
         return f"±{100 * value:g} %"
     return kind if kind in ("check", "sign") else ""

@@ -75,13 +75,10 @@ class _Model:
         self._guess = {c: np.zeros(4) for c in self.cases}
 
     def default(self) -> np.ndarray:
-        out = []
-        for name, fp in self.free:
-            block = self.slice["feature_points"][fp] if fp else self.slice["rocket"]
-            if name not in block and fp is None:
-                block = next(iter(self.slice["feature_points"].values()))
-            out.append(block[name]["value"])
-        return np.array(out, dtype=float)
+        """The configured values of the free parameters (a shared one read at any point)."""
+        first = next(iter(self.slice["feature_points"]))
+        return np.array([getattr(cfg.parameters_for(self.slice, fp or first), name)
+                         for name, fp in self.free], dtype=float)
 
     def predict(self, theta: np.ndarray) -> np.ndarray:
         modes = {}
