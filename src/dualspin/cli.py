@@ -81,7 +81,8 @@ def cmd_check(args) -> None:
 
     from .reproduction import failed_claims
 
-    table = pd.read_csv(args.table, keep_default_na=True).fillna({"expect": "", "note": ""})
+    table = pd.read_csv(args.table, dtype={"expect": str, "note": str, "tolerance": str})
+    table = table.fillna({"expect": "", "note": "", "tolerance": ""})
     bad = failed_claims(table, strict=args.strict)
     pending = table[table["verdict"] == "pending"]
     for _, row in table[table["expect"] == "reproduce"].iterrows():

@@ -74,6 +74,14 @@ def _schema_message(err) -> str:
     return f"config key '{key}' = {inst!r}: {err.message}"
 
 
+def _leaves(err):
+    """The innermost errors under ``err``: allOf/anyOf wrap the useful ones."""
+    if not err.context:
+        yield err
+    for sub in err.context:
+        yield from _leaves(sub)
+
+
 def _schema_errors(config: dict, schema_path: Path) -> list[str]:
     import jsonschema
 
@@ -81,12 +89,7 @@ def _schema_errors(config: dict, schema_path: Path) -> list[str]:
     validator = jsonschema.Draft202012Validator(schema)
     errors = []
     for err in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))):
-        # allOf/anyOf wrap the useful error; report the innermost ones.
-        leaves = list(err.context) or [err]
-        for leaf in leaves:
-            if leaf.absolute_path == err.absolute_path and leaf is not err:
-                leaf.absolute_path.extendleft(reversed(list(err.absolute_path)))
-            errors.append(_schema_message(leaf))
+        errors += [_schema_message(leaf) for leaf in _leaves(err)]
     return errors
 
 

@@ -192,8 +192,3 @@ class RocketParameters:
     def replace(self, **changes: Any) -> "RocketParameters":
         """A copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)
-
-    def as_dict(self) -> dict[str, Any]:
-        out: dict[str, Any] = {n: getattr(self, n) for n in FIELD_SPECS}
-        out["lift_wind"] = self.lift_wind
-        return out

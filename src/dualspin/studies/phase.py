@@ -60,7 +60,6 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
     with np.errstate(all="ignore"):
         centre = np.stack([(np.nanmax(a, axis=1) + np.nanmin(a, axis=1)) / 2 for a in (d1, d2)], -1)
         half_range = np.stack([(np.nanmax(a, axis=1) - np.nanmin(a, axis=1)) / 2 for a in (d1, d2)], -1)
-    attrs = lambda name, unit: {"long_name": name, "units": unit}  # noqa: E731
     ds = xr.Dataset(
         {
             "delta1": (("run", "time"), d1, attrs("pitch angle of attack delta1", "deg")),
@@ -92,6 +91,10 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
     )
     claims = _single_component_claims(slice_["study"]["case"], winds, centre, half_range)
     return xr.merge([ds, claims.to_dataset()], combine_attrs="override") if claims.ids else ds
+
+
+def attrs(long_name: str, units: str) -> dict[str, str]:
+    return {"long_name": long_name, "units": units}
 
 
 def _single_component_claims(case: str, winds: list[dict], centre: np.ndarray,
