@@ -43,7 +43,10 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["ParameterError", "RocketParameters", "LIFT_WIND_MODES", "FIELD_SPECS"]
+__all__ = ["ParameterError", "RocketParameters", "LIFT_WIND_MODES", "FIELD_SPECS", "Scalar"]
+
+#: A field value: one number, or an array of them for a batch of parameter sets.
+Scalar = float | np.ndarray
 
 #: How the lift's wind terms K_y, K_z are formed (see MODEL.md):
 #: ``"axial"`` (default) uses K_y = K_z = v_rξ, the lift of c_y·(v_r² ξ − (v_r·ξ) v_r);
@@ -92,7 +95,7 @@ _RULE_TEXT = {"positive": "a finite number > 0", "nonnegative": "a finite number
               "finite": "a finite number"}
 
 
-def _check(name: str, value: Any) -> np.ndarray | float:
+def _check(name: str, value: Any) -> Scalar:
     spec = FIELD_SPECS[name]
     try:
         arr = np.asarray(value, dtype=float)
@@ -122,29 +125,29 @@ class RocketParameters:
     are properties so that they can never disagree with the fields.
     """
 
-    speed: Any
-    spin_rate: Any
-    cd: Any
-    cl_alpha: Any
-    density: Any
-    inertia_transverse: Any
-    inertia_axial: Any
-    cm_alpha: Any
-    cm_q: Any
-    cm_magnus: Any
-    mass: Any
-    length: Any
-    diameter: Any
-    damping_length: Any
-    cm_alpha3: Any = 0.0
-    cm_q3: Any = 0.0
-    canard_spin_momentum: Any = 0.0
-    canard_force: Any = 0.0
-    canard_moment: Any = 0.0
-    canard_roll: Any = 0.0
-    wx2: Any = 0.0
-    wy2: Any = 0.0
-    wz2: Any = 0.0
+    speed: Scalar
+    spin_rate: Scalar
+    cd: Scalar
+    cl_alpha: Scalar
+    density: Scalar
+    inertia_transverse: Scalar
+    inertia_axial: Scalar
+    cm_alpha: Scalar
+    cm_q: Scalar
+    cm_magnus: Scalar
+    mass: Scalar
+    length: Scalar
+    diameter: Scalar
+    damping_length: Scalar
+    cm_alpha3: Scalar = 0.0
+    cm_q3: Scalar = 0.0
+    canard_spin_momentum: Scalar = 0.0
+    canard_force: Scalar = 0.0
+    canard_moment: Scalar = 0.0
+    canard_roll: Scalar = 0.0
+    wx2: Scalar = 0.0
+    wy2: Scalar = 0.0
+    wz2: Scalar = 0.0
     lift_wind: str = field(default="axial")
 
     def __post_init__(self) -> None:
