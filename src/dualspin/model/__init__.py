@@ -1,7 +1,8 @@
 """Layer 1: the dual-spin angular-motion model (pure mathematics, no I/O)."""
 
-from .equations import STATE_NAMES, STATE_UNITS, jacobian, rhs, total_angle_of_attack
+from .equations import (STATE_NAMES, STATE_UNITS, air_relative_angle_of_attack, jacobian, rhs,
+                        total_angle_of_attack)
 from .parameters import FIELD_SPECS, LIFT_WIND_MODES, ParameterError, RocketParameters
 
 __all__ = ["RocketParameters", "ParameterError", "FIELD_SPECS", "LIFT_WIND_MODES",
-           "rhs", "jacobian", "total_angle_of_attack", "STATE_NAMES", "STATE_UNITS"]
+           "rhs", "jacobian", "total_angle_of_attack", "air_relative_angle_of_attack", "STATE_NAMES", "STATE_UNITS"]

@@ -34,7 +34,8 @@ import numpy as np
 
 from .parameters import RocketParameters
 
-__all__ = ["rhs", "jacobian", "total_angle_of_attack", "STATE_NAMES", "STATE_UNITS"]
+__all__ = ["rhs", "jacobian", "total_angle_of_attack", "air_relative_velocity",
+           "air_relative_angle_of_attack", "STATE_NAMES", "STATE_UNITS"]
 
 STATE_NAMES = ("delta1", "delta2", "omega_eta", "omega_zeta")
 STATE_UNITS = ("rad", "rad", "rad s-1", "rad s-1")
@@ -44,6 +45,22 @@ def total_angle_of_attack(delta1, delta2):
     """Total angle of attack δ = arccos(cos δ1 cos δ2) [rad], accurate near zero."""
     c1, s1, s2, c2 = np.cos(delta1), np.sin(delta1), np.sin(delta2), np.cos(delta2)
     return np.arctan2(np.sqrt(s1 * s1 + c1 * c1 * s2 * s2), c1 * c2)
+
+
+def air_relative_velocity(c1, s1, c2, s2, p: RocketParameters):
+    """Components (v_rξ, v_rη, v_rζ) of the air-relative velocity in the axis frame [m/s]."""
+    u, wy, wz = p.speed - p.wx2, p.wy2, p.wz2
+    return (u * c1 * c2 - wy * s1 * c2 - wz * s2,
+            -u * s1 - wy * c1,
+            -u * c1 * s2 + wy * s1 * s2 - wz * c2)
+
+
+def air_relative_angle_of_attack(x, p: RocketParameters):
+    """Angle between the rocket axis and the air-relative velocity, arccos(v_rξ / v_r) [rad]."""
+    x = np.asarray(x, dtype=float)
+    d1, d2 = x[..., 0], x[..., 1]
+    vrx, _, _ = air_relative_velocity(np.cos(d1), np.sin(d1), np.cos(d2), np.sin(d2), p)
+    return np.arccos(np.clip(vrx / p.airspeed, -1.0, 1.0))
 
 
 class _Terms:
@@ -62,11 +79,8 @@ class _Terms:
         self.q = p.dynamic_factor
         self.K = self.q * p.length / p.inertia_transverse
         self.P = p.spin_coupling
-        u, wy, wz = self.u, p.wy2, p.wz2
         c1, s1, c2, s2 = self.c1, self.s1, self.c2, self.s2
-        self.vrx = u * c1 * c2 - wy * s1 * c2 - wz * s2
-        self.vry = -u * s1 - wy * c1
-        self.vrz = -u * c1 * s2 + wy * s1 * s2 - wz * c2
+        self.vrx, self.vry, self.vrz = air_relative_velocity(c1, s1, c2, s2, p)
         sin_delta = np.sqrt(s1 * s1 + c1 * c1 * s2 * s2)
         self.delta = np.arctan2(sin_delta, c1 * c2)
         self.delta_over_sin = 1.0 / np.sinc(self.delta / np.pi)

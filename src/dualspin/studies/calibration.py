@@ -29,6 +29,7 @@ from scipy.optimize import least_squares
 
 from .. import config as cfg
 from ..engine import newton_equilibrium, sorted_eigenvalues
+from ..model import FIELD_SPECS
 from ..paper import paper_claims
 from .common import ClaimSet, rocket_system
 from .eigenvalues import eigen_modes
@@ -225,5 +226,4 @@ def _checks_dataset(rows) -> xr.Dataset:
 
 
 def _unit(name: str) -> str:
-    from ..model import FIELD_SPECS
     return FIELD_SPECS[name].unit

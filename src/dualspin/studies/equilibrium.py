@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from ..engine import classify_equilibrium, continue_equilibrium, sorted_eigenvalues
-from ..model import total_angle_of_attack
+from ..model import air_relative_angle_of_attack, total_angle_of_attack
 from .common import DEG, ClaimSet, parameters_from_slice, rocket_system
 
 __all__ = ["equilibrium_branch", "line_through_origin"]
@@ -27,17 +27,6 @@ def line_through_origin(w: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     """Least-squares slope ``k`` of ``y ≈ k w`` and the largest residual ``max |y − k w|``."""
     k = float(np.dot(w, y) / np.dot(w, w))
     return k, float(np.max(np.abs(y - k * w)))
-
-
-def _air_relative_angle(x: np.ndarray, p, component: str, w: np.ndarray) -> np.ndarray:
-    """Angle between the rocket axis and the air-relative velocity [rad]."""
-    wy = w if component == "wy2" else 0.0
-    wz = w if component == "wz2" else 0.0
-    c1, s1, c2, s2 = np.cos(x[:, 0]), np.sin(x[:, 0]), np.cos(x[:, 1]), np.sin(x[:, 1])
-    u = p.speed - p.wx2
-    vrx = u * c1 * c2 - wy * s1 * c2 - wz * s2
-    vr = np.sqrt(u * u + wy * wy + wz * wz)
-    return np.arccos(np.clip(vrx / vr, -1.0, 1.0))
 
 
 def equilibrium_branch(slice_: dict, progress=None) -> xr.Dataset:
@@ -89,7 +78,7 @@ def equilibrium_branch(slice_: dict, progress=None) -> xr.Dataset:
             "total_aoa_eq": ("wind", total_angle_of_attack(x[:, 0], x[:, 1]) * DEG,
                              {"long_name": "total angle of attack at equilibrium",
                               "units": "deg"}),
-            "air_relative_aoa_eq": ("wind", _air_relative_angle(x, p, comp, w) * DEG,
+            "air_relative_aoa_eq": ("wind", air_relative_angle_of_attack(x, p.replace(**{comp: w})) * DEG,
                                     {"long_name": "angle between axis and air-relative "
                                                   "velocity at equilibrium", "units": "deg"}),
             "eig_real": (("wind", "eig"), ev.real, {"long_name": "real part of Jacobian "
