@@ -94,8 +94,8 @@ def cmd_check(args) -> None:
         print(f"FAILED: {len(bad)} claim(s) expected to reproduce do not: "
               f"{', '.join(bad['claim'])}", file=sys.stderr)
         raise SystemExit(1)
-    print(f"all {int((table['expect'] == 'reproduce').sum() - len(pending))} computed claims "
-          "expected to reproduce are within tolerance")
+    computed = (table["expect"] == "reproduce") & (table["verdict"] != "pending")
+    print(f"all {int(computed.sum())} computed claims expected to reproduce are within tolerance")
 
 
 def cmd_figure(args) -> None:

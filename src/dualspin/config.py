@@ -112,9 +112,8 @@ def _unit_errors(config: dict) -> list[str]:
             errors.append(f"config key '{_key(path + ('unit',))}' = {entry.get('unit')!r}: "
                           f"must be {unit!r}")
 
-    for section in ("rocket",):
-        for name, entry in config.get(section, {}).items():
-            expect((section, name), entry, FIELD_SPECS[name].unit)
+    for name, entry in config.get("rocket", {}).items():
+        expect(("rocket", name), entry, FIELD_SPECS[name].unit)
     for fp, block in config.get("feature_points", {}).items():
         for name, entry in block.items():
             if name != "description":

@@ -6,10 +6,10 @@ parameter (see :class:`~dualspin.engine.system.System`).
 """
 
 from .equilibria import ContinuationError, NewtonError, continue_equilibrium, newton_equilibrium
-from .stability import classify_equilibrium, sorted_eigenvalues
+from .stability import classify_equilibrium, oscillation_modes, sorted_eigenvalues
 from .system import System
 from .trajectories import Trajectory, integrate
 
 __all__ = ["System", "newton_equilibrium", "continue_equilibrium", "NewtonError",
-           "ContinuationError", "sorted_eigenvalues", "classify_equilibrium",
+           "ContinuationError", "sorted_eigenvalues", "oscillation_modes", "classify_equilibrium",
            "integrate", "Trajectory"]

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["sorted_eigenvalues", "classify_equilibrium", "CLASSES"]
+__all__ = ["sorted_eigenvalues", "oscillation_modes", "classify_equilibrium", "CLASSES"]
 
 CLASSES = ("stable focus", "stable node", "unstable focus", "unstable node",
            "saddle", "saddle-focus", "non-hyperbolic")
@@ -28,6 +28,13 @@ def sorted_eigenvalues(jac) -> np.ndarray:
     ev = np.linalg.eigvals(np.asarray(jac, dtype=float))
     order = np.lexsort((ev.real, -ev.imag), axis=-1)
     return np.take_along_axis(ev, order, axis=-1)
+
+
+def oscillation_modes(eigenvalues) -> np.ndarray:
+    """Upper members of the complex pairs, largest frequency first (``mode 1``)."""
+    ev = np.asarray(eigenvalues)
+    upper = ev[ev.imag > 0]
+    return upper[np.argsort(-upper.imag)]
 
 
 def classify_equilibrium(eigenvalues, tol: float = 1e-9) -> str:

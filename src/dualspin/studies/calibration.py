@@ -28,11 +28,10 @@ import xarray as xr
 from scipy.optimize import least_squares
 
 from .. import config as cfg
-from ..engine import newton_equilibrium, sorted_eigenvalues
+from ..engine import newton_equilibrium, oscillation_modes, sorted_eigenvalues
 from ..model import FIELD_SPECS
 from ..paper import paper_claims
 from .common import ClaimSet, rocket_system
-from .eigenvalues import eigen_modes
 
 __all__ = ["calibrate", "table3_entries", "Table3Entry"]
 
@@ -88,7 +87,7 @@ class _Model:
             p = cfg.parameters_for(self.slice, fp, wy2=wy, wz2=wz, **over)
             x, _ = newton_equilibrium(self.system, p, self._guess[(fp, wy, wz)])
             self._guess[(fp, wy, wz)] = x
-            modes[(fp, wy, wz)] = eigen_modes(sorted_eigenvalues(self.system.jacobian(x, p)))
+            modes[(fp, wy, wz)] = oscillation_modes(sorted_eigenvalues(self.system.jacobian(x, p)))
         vals = []
         for e in self.entries:
             lam = modes[(e.feature_point, e.wy2, e.wz2)][e.mode - 1]

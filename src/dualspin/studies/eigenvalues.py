@@ -5,17 +5,11 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..engine import classify_equilibrium, newton_equilibrium, sorted_eigenvalues
+from ..engine import (classify_equilibrium, newton_equilibrium, oscillation_modes,
+                      sorted_eigenvalues)
 from .common import DEG, ClaimSet, parameters_from_slice, rocket_system, wind_tag
 
-__all__ = ["equilibrium_eigenvalues", "eigen_modes"]
-
-
-def eigen_modes(eigenvalues: np.ndarray) -> np.ndarray:
-    """Upper members of the complex pairs, largest frequency first (``mode 1``)."""
-    ev = np.asarray(eigenvalues)
-    upper = ev[ev.imag > 0]
-    return upper[np.argsort(-upper.imag)]
+__all__ = ["equilibrium_eigenvalues"]
 
 
 def equilibrium_eigenvalues(slice_: dict, progress=None) -> xr.Dataset:
@@ -31,7 +25,7 @@ def equilibrium_eigenvalues(slice_: dict, progress=None) -> xr.Dataset:
     x_eq, iters = newton_equilibrium(system, p, np.zeros(4))
     ev = sorted_eigenvalues(system.jacobian(x_eq, p))
     kind = classify_equilibrium(ev)
-    modes = eigen_modes(ev)
+    modes = oscillation_modes(ev)
     if progress:
         progress(f"{fp} wy2={wy:g} wz2={wz:g} m/s: {kind}, Newton {iters} iterations")
 

@@ -45,8 +45,8 @@ def equilibrium_branch(slice_: dict, progress=None) -> xr.Dataset:
     system = rocket_system()
     branch = continue_equilibrium(system, p, comp, w, np.zeros(4))
     x = branch.state
-    pw = [system.with_parameter(p, comp, wi) for wi in w]
-    ev = np.array([sorted_eigenvalues(system.jacobian(xi, pi)) for xi, pi in zip(x, pw)])
+    along = p.replace(**{comp: w})            # the whole branch as one batch of parameter sets
+    ev = sorted_eigenvalues(system.jacobian(x, along))
     kinds = np.array([classify_equilibrium(e) for e in ev], dtype=object)
 
     delta_deg = x[:, :2] * DEG
@@ -78,7 +78,7 @@ def equilibrium_branch(slice_: dict, progress=None) -> xr.Dataset:
             "total_aoa_eq": ("wind", total_angle_of_attack(x[:, 0], x[:, 1]) * DEG,
                              {"long_name": "total angle of attack at equilibrium",
                               "units": "deg"}),
-            "air_relative_aoa_eq": ("wind", air_relative_angle_of_attack(x, p.replace(**{comp: w})) * DEG,
+            "air_relative_aoa_eq": ("wind", air_relative_angle_of_attack(x, along) * DEG,
                                     {"long_name": "angle between axis and air-relative "
                                                   "velocity at equilibrium", "units": "deg"}),
             "eig_real": (("wind", "eig"), ev.real, {"long_name": "real part of Jacobian "
