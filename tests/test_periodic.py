@@ -1,0 +1,160 @@
+"""Periodic orbits, Floquet multipliers and cycle continuation on systems with known answers."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from dualspin.engine import (ShootingError, System, continue_cycles_from_hopf, detect_hopf,
+                             monodromy, refine_hopf, shoot_periodic_orbit)
+from dualspin.model.classic import (brusselator_jacobian, brusselator_rhs, lorenz_hopf_r,
+                                    lorenz_jacobian, lorenz_rhs)
+
+
+def _replace(p, name, value):
+    return {**p, name: value}
+
+
+LORENZ = System(lorenz_rhs, lorenz_jacobian, _replace, ("x", "y", "z"))
+BRUSSELATOR = System(brusselator_rhs, brusselator_jacobian, _replace, ("x", "y"))
+
+
+# Bautin-type normal form r' = μr + r³ − r⁵, θ' = 1, in Cartesian coordinates.  Cycles
+# r² = s± = (1 ± sqrt(1 + 4μ))/2 (s− for −1/4 < μ < 0, s+ for μ > −1/4), all of period 2π;
+# subcritical Hopf at μ = 0; fold of cycles at μ = −1/4, r² = 1/2.  The non-trivial
+# multiplier of the cycle r² = s is exp(2π ∂r'/∂r) = exp(2π·2s(1 − 2s)).
+def _bautin_rhs(x, p):
+    x = np.asarray(x, dtype=float)
+    X, Y = x[..., 0], x[..., 1]
+    s = X * X + Y * Y
+    g = p["mu"] + s - s * s
+    return np.stack([g * X - Y, g * Y + X], axis=-1)
+
+
+def _bautin_jac(x, p):
+    X, Y = x
+    s = X * X + Y * Y
+    g = p["mu"] + s - s * s
+    k = 2.0 * (1.0 - 2.0 * s)  # ∂g/∂x = k X, ∂g/∂y = k Y
+    return np.array([[g + k * X * X, -1.0 + k * X * Y], [1.0 + k * X * Y, g + k * Y * Y]])
+
+
+BAUTIN = System(_bautin_rhs, _bautin_jac, _replace, ("x", "y"))
+
+
+def _brusselator_divergence(x, p):
+    X, Y = x[..., 0], x[..., 1]
+    return -(p["b"] + 1.0) + 2.0 * X * Y - X * X
+
+
+@pytest.fixture(scope="module")
+def bautin_branch():
+    h = refine_hopf(BAUTIN, {"mu": -0.1}, "mu", (-0.1, 0.1), [0.0, 0.0])
+    return continue_cycles_from_hopf(BAUTIN, {"mu": 0.0}, h, steps=200, step_size=0.05,
+                                     amplitude0=0.05, parameter_bounds=(-1.0, 0.5))
+
+
+@pytest.mark.parametrize("a", [1.0, 2.0])
+def test_brusselator_cycle_just_above_the_hopf_point(a):
+    h = detect_hopf(BRUSSELATOR, {"a": a, "b": 0.5}, "b", np.linspace(0.5, 1 + a * a + 1, 31),
+                    [a, 0.5 / a])[0]
+    periods = []
+    for delta in (1e-3, 1e-4):
+        b = h.value + delta
+        p = {"a": a, "b": b}
+        guess = h.state + 2 * h.normal_form_radius(b) * h.eigenvector.real
+        orbit = shoot_periodic_orbit(BRUSSELATOR, p, guess, h.period, parameter=b)
+        assert orbit.stable and orbit.parameter == b
+        assert orbit.residual < 1e-9
+        periods.append(orbit.period)
+        mult = orbit.multipliers
+        assert abs(mult[orbit.trivial_index] - 1) < 1e-6
+        # Liouville: det M = exp(∫ div f dt); in 2-D that fixes the non-trivial multiplier.
+        t, x = orbit.sample(2000)
+        flux = np.trapezoid(_brusselator_divergence(x, p), t)
+        assert np.linalg.det(orbit.monodromy) == pytest.approx(math.exp(flux), rel=1e-6)
+        assert orbit.nontrivial_multipliers[0].real == pytest.approx(math.exp(flux), rel=1e-6)
+        # Amplitude growth ~ sqrt(b − b_H) as predicted by l1 and d Re λ/db.
+        np.testing.assert_allclose(orbit.amplitude, h.predicted_amplitude(b), rtol=10 * delta)
+    # T → 2π/a linearly in b − b_H.
+    err = [abs(T - 2 * math.pi / a) for T in periods]
+    assert err[1] < 2e-3 and err[1] == pytest.approx(err[0] / 10, rel=0.05)
+
+
+def test_monodromy_of_the_bautin_cycles_matches_the_closed_form():
+    for mu, sign in ((-0.2, +1), (-0.2, -1), (0.3, +1)):
+        s = (1 + sign * math.sqrt(1 + 4 * mu)) / 2
+        x0 = [math.sqrt(s), 0.0]
+        xT, M = monodromy(BAUTIN, {"mu": mu}, x0, 2 * math.pi)
+        np.testing.assert_allclose(xT, x0, atol=1e-9)
+        mult = np.sort(np.linalg.eigvals(M).real)
+        expected = np.sort([1.0, math.exp(2 * math.pi * 2 * s * (1 - 2 * s))])
+        np.testing.assert_allclose(mult, expected, rtol=1e-7, atol=1e-12)
+
+
+def test_shooting_reports_failure_where_no_cycle_exists():
+    a, b = 1.0, 1.5  # below b_H = 2: the equilibrium is a stable focus, no cycle
+    x_h = np.array([a, b / a])
+    with pytest.raises(ShootingError):
+        shoot_periodic_orbit(BRUSSELATOR, {"a": a, "b": b}, x_h + [0.05, 0.0], 2 * math.pi,
+                             max_iter=15)
+    with pytest.raises(ValueError, match="equilibrium"):
+        shoot_periodic_orbit(BRUSSELATOR, {"a": a, "b": b}, x_h, 2 * math.pi)
+    with pytest.raises(ValueError, match="T ="):
+        shoot_periodic_orbit(BRUSSELATOR, {"a": a, "b": b}, x_h + 0.1, -1.0)
+
+
+def test_continuation_passes_the_fold_of_cycles(bautin_branch):
+    br = bautin_branch
+    assert len(br.folds) == 1
+    fold = br.folds[0]
+    assert fold.parameter == pytest.approx(-0.25, abs=1e-5)
+    np.testing.assert_allclose(fold.amplitude, math.sqrt(0.5), rtol=1e-5)
+    assert fold.period == pytest.approx(2 * math.pi, rel=1e-8)
+    # Inner (unstable) branch from the Hopf point down to the fold, outer (stable) beyond.
+    k = int(np.argmin(br.parameter))
+    assert np.all(np.diff(br.parameter[:k + 1]) < 0) and np.all(np.diff(br.parameter[k:]) > 0)
+    assert not br.stable[:k].any() and br.stable[k + 1:].all()
+    r2 = br.amplitude[:, 0] ** 2
+    root = np.sqrt(1 + 4 * br.parameter)
+    expected = np.where(br.stable, (1 + root) / 2, (1 - root) / 2)
+    np.testing.assert_allclose(r2, expected, atol=1e-7)
+    np.testing.assert_allclose(br.period, 2 * math.pi, rtol=1e-8)
+    nontrivial = np.array([np.delete(m, np.argmin(np.abs(m - 1))) for m in br.multipliers])[:, 0]
+    np.testing.assert_allclose(nontrivial.real, np.exp(4 * math.pi * r2 * (1 - 2 * r2)),
+                               rtol=1e-6, atol=1e-9)
+    assert br.stop_reason == "parameter_bounds" and br.parameter[-1] <= 0.5
+    assert [kind for _, kind in br.stability_changes] == ["fold"]
+    assert br.stability_changes[0][0] == pytest.approx(-0.25, abs=0.02)
+
+
+def test_first_cycle_agrees_with_the_normal_form(bautin_branch):
+    h = bautin_branch.hopf
+    assert h.criticality == "subcritical"
+    # First cycle: amplitude0·|q_i| with μ ≈ −r² (normal-form prediction μ = −ω l1 ρ²/β').
+    np.testing.assert_allclose(bautin_branch.amplitude[0], 0.05 / math.sqrt(2), rtol=1e-6)
+    assert bautin_branch.parameter[0] == pytest.approx(-0.05**2 / 2, rel=2e-3)
+    t, x = bautin_branch.sample(0, num=64)
+    np.testing.assert_allclose(np.hypot(x[:, 0], x[:, 1]), 0.05 / math.sqrt(2), rtol=1e-8)
+
+
+def test_lorenz_unstable_cycles_towards_the_homoclinic_orbit():
+    sigma, b = 10.0, 8.0 / 3.0
+    p = {"sigma": sigma, "r": 24.0, "b": b}
+    x0 = [math.sqrt(b * 23.0), math.sqrt(b * 23.0), 23.0]
+    h = refine_hopf(LORENZ, p, "r", (24.0, 25.0), x0)
+    assert h.value == pytest.approx(lorenz_hopf_r(sigma, b), rel=1e-9)
+    br = continue_cycles_from_hopf(LORENZ, p, h, steps=100, step_size=0.1, amplitude0=0.1,
+                                   parameter_bounds=(10.0, 30.0), max_period=1.5)
+    assert br.stop_reason == "period" and "max_period" in br.stop_message
+    assert br.period[-1] > 1.5 and 13.926 < br.parameter[-1] < 16.0
+    # The cycles are born below r_H (subcritical) and exist down towards the homoclinic value.
+    assert np.all(br.parameter < h.value)
+    assert np.all(np.diff(br.parameter) < 0) and np.all(np.diff(br.period) > 0)
+    assert not br.stable.any()
+    assert np.all(np.abs(br.multipliers[:, 0]) > 1.0)
+    assert br.folds == [] and br.stability_changes == []
+    # The smallest cycle matches the normal form to leading order (checks the size of l1).
+    np.testing.assert_allclose(br.amplitude[0], h.predicted_amplitude(br.parameter[0]), rtol=0.05)
