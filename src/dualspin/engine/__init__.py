@@ -5,11 +5,36 @@ array ``x`` (last axis the state) and a parameter object, plus a way to change o
 parameter (see :class:`~dualspin.engine.system.System`).
 """
 
+from .batch import (STATUS_DIVERGED, STATUS_FAILED, STATUS_OK, BatchSolution, CompiledSystem,
+                    integrate_batch)
 from .equilibria import ContinuationError, NewtonError, continue_equilibrium, newton_equilibrium
+from .hopf import (HopfError, HopfPoint, detect_hopf, eigenvalues_along_branch,
+                   first_lyapunov_coefficient, refine_hopf, track_eigenvalues)
+from .periodic import (CycleBranch, CycleFold, PeriodicOrbit, ShootingError,
+                       continue_cycles_from_hopf, floquet_multipliers, monodromy, sample_orbit,
+                       shoot_periodic_orbit)
+from .sequences import (DIVERGED, OSCILLATING, SETTLED, ProjectionSequence, Transition,
+                        projection_sequence)
+from .thresholds import (ThresholdBracket, ThresholdLadder, converged_critical_values,
+                         critical_values)
 from .stability import classify_equilibrium, oscillation_modes, sorted_eigenvalues
 from .system import System
 from .trajectories import Trajectory, integrate
 
-__all__ = ["System", "newton_equilibrium", "continue_equilibrium", "NewtonError",
-           "ContinuationError", "sorted_eigenvalues", "oscillation_modes", "classify_equilibrium",
-           "integrate", "Trajectory"]
+__all__ = [
+    # equilibria and their stability
+    "System", "newton_equilibrium", "continue_equilibrium", "NewtonError", "ContinuationError",
+    "sorted_eigenvalues", "oscillation_modes", "classify_equilibrium",
+    # single and batched integration
+    "integrate", "Trajectory", "CompiledSystem", "BatchSolution", "integrate_batch",
+    "STATUS_OK", "STATUS_DIVERGED", "STATUS_FAILED",
+    # Hopf points, periodic orbits
+    "HopfPoint", "HopfError", "detect_hopf", "refine_hopf", "first_lyapunov_coefficient",
+    "eigenvalues_along_branch", "track_eigenvalues", "PeriodicOrbit", "CycleBranch", "CycleFold",
+    "ShootingError", "monodromy", "floquet_multipliers", "shoot_periodic_orbit", "sample_orbit",
+    "continue_cycles_from_hopf",
+    # projection sequences and thresholds
+    "projection_sequence", "ProjectionSequence", "Transition", "SETTLED", "OSCILLATING",
+    "DIVERGED", "critical_values", "converged_critical_values", "ThresholdBracket",
+    "ThresholdLadder",
+]

@@ -1,0 +1,134 @@
+"""Projection sequences and thresholds on systems whose answers are known in closed form."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from numba import njit
+
+from dualspin.engine.batch import CompiledSystem
+from dualspin.engine.sequences import DIVERGED, OSCILLATING, SETTLED, projection_sequence
+from dualspin.engine.thresholds import converged_critical_values, critical_values
+
+
+@njit(cache=True)
+def _growth_rhs(x, p, out):
+    out[0] = p[0] * x[0]
+
+
+@njit(cache=True)
+def _growth_bound(x, p):
+    return abs(x[0]) - p[1]
+
+
+@njit(cache=True)
+def _hopf_rhs(x, p, out):
+    r2 = x[0] * x[0] + x[1] * x[1]
+    out[0] = p[0] * x[0] - x[1] - x[0] * r2
+    out[1] = x[0] + p[0] * x[1] - x[1] * r2
+
+
+@njit(cache=True)
+def _never(x, p):
+    return -1.0
+
+
+#: x' = μ x with the bound |x| = X: from x0 the motion diverges by T iff μ > ln(X/x0)/T.
+GROWTH = CompiledSystem(rhs=_growth_rhs, state_names=("x",), parameter_names=("mu", "bound"),
+                        divergence=_growth_bound)
+#: Supercritical Hopf normal form: a stable cycle of radius sqrt(μ) for μ > 0.
+HOPF = CompiledSystem(rhs=_hopf_rhs, state_names=("x", "y"), parameter_names=("mu",),
+                      divergence=_never)
+
+
+def test_critical_value_of_exponential_growth_matches_closed_form():
+    bound, x0 = 100.0, np.array([[1.0], [2.0], [0.5]])
+    T = 3.0
+    res = critical_values(GROWTH, np.array([0.0, bound]), "mu", -1.0, 5.0, x0, T, tolerance=1e-7)
+    exact = np.log(bound / x0[:, 0]) / T
+    assert res.bracketed.all()
+    assert np.all(res.lower <= exact + 1e-12) and np.all(exact <= res.upper + 1e-12)
+    assert np.all(res.upper - res.lower <= 1e-7 * (1 + 1e-9))
+    assert np.all(res.divergent_side > res.bounded_side)
+
+
+def test_threshold_with_the_divergent_side_below_is_found_too():
+    # Sweeping the bound X at μ = 1, T = 2: divergent for X < e², bounded above.
+    res = critical_values(GROWTH, np.array([1.0, 0.0]), "bound", 1.0, 20.0, np.array([1.0]), 2.0,
+                          tolerance=1e-8)
+    assert res.divergent_side[0] < res.bounded_side[0]
+    assert res.lower[0] <= math.exp(2.0) <= res.upper[0]
+
+
+def test_unbracketed_problem_is_reported_not_raised():
+    res = critical_values(GROWTH, np.array([0.0, 10.0]), "mu", -2.0, -1.0, np.array([1.0]), 2.0,
+                          tolerance=1e-3)
+    assert not res.bracketed[0] and np.isnan(res.critical[0])
+
+
+def test_end_time_ladder_runs_to_its_limit_when_the_threshold_keeps_moving():
+    # The critical μ = ln(X)/T halves at every doubling of T, so a 1 % convergence is
+    # never met: the ladder must run to max_end_time with every rung exact.
+    lad = converged_critical_values(GROWTH, np.array([0.0, 100.0]), "mu", 0.0, 10.0,
+                                    np.array([1.0]), end_time=1.0, max_end_time=8.0,
+                                    convergence=0.01, tolerance=1e-6)
+    ends = [r.t_end for r in lad.rungs]
+    assert ends == [1.0, 2.0, 4.0, 8.0]
+    crit = np.array([r.critical[0] for r in lad.rungs])
+    assert np.allclose(crit, np.log(100.0) / np.array(ends), atol=1e-6)
+    assert not lad.converged[0]
+
+
+def test_ladder_stops_once_the_threshold_stops_moving():
+    # A halving moves the value by 100 % of the new one: accepted by convergence = 1.
+    lad = converged_critical_values(GROWTH, np.array([0.0, 100.0]), "mu", 0.0, 10.0,
+                                    np.array([1.0]), end_time=1.0, max_end_time=64.0,
+                                    convergence=1.0, tolerance=1e-6)
+    assert lad.converged[0] and len(lad.rungs) == 2 and lad.end_time_used[0] == 2.0
+
+
+def test_bad_bracket_is_a_clear_error():
+    with pytest.raises(ValueError, match="upper"):
+        critical_values(GROWTH, np.array([0.0, 10.0]), "mu", 1.0, 1.0, np.array([1.0]), 1.0,
+                        tolerance=1e-3)
+    with pytest.raises(ValueError, match="mu|nu"):
+        critical_values(GROWTH, np.array([0.0, 10.0]), "nu", 0.0, 1.0, np.array([1.0]), 1.0,
+                        tolerance=1e-3)
+
+
+def test_sequence_of_the_hopf_normal_form_has_amplitude_sqrt_mu():
+    mu = np.linspace(-0.2, 0.25, 10)
+    seq = projection_sequence(HOPF, np.array([0.0]), "mu", mu, np.array([0.3, 0.0]),
+                              component="x", t_end=150.0, transient=120.0, sample_interval=0.05,
+                              settle_tolerance=1e-3)
+    pos = seq.values > 0.02
+    assert np.allclose(seq.amplitude[pos], np.sqrt(seq.values[pos]), rtol=2e-3)
+    assert np.all(seq.status[seq.values < -0.05] == SETTLED)
+    assert np.all(seq.status[pos] == OSCILLATING)
+
+
+def test_sequence_refines_the_divergence_edge_to_its_closed_form():
+    T, bound = 2.0, 50.0
+    seq = projection_sequence(GROWTH, np.array([0.0, bound]), "mu", np.linspace(0.5, 4.0, 8),
+                              np.array([1.0]), component=0, t_end=T, transient=0.0,
+                              sample_interval=0.1, settle_tolerance=1e-6, refine_tolerance=1e-4)
+    edge = seq.transitions_between(OSCILLATING, DIVERGED)
+    assert seq.refined and len(edge) == 1
+    assert edge[0].lower <= math.log(bound) / T <= edge[0].upper
+    assert edge[0].width <= 1e-4 * (1 + 1e-9)
+    assert np.all(np.isnan(seq.projection[seq.status == DIVERGED][:, -1]))
+
+
+def test_poincare_section_points_lie_on_the_cycle():
+    @njit
+    def on_axis(x, p):          # the section y = 0, crossed upwards (x > 0 there)
+        return x[1]
+
+    seq = projection_sequence(HOPF, np.array([0.0]), "mu", np.array([0.09, 0.16]),
+                              np.array([0.1, 0.0]), component="x", t_end=200.0, transient=150.0,
+                              sample_interval=0.5, settle_tolerance=1e-4, section=on_axis,
+                              section_direction=1, max_crossings=8)
+    pts = seq.section[np.isfinite(seq.section)].reshape(2, -1)
+    assert np.allclose(pts, np.sqrt([[0.09], [0.16]]), rtol=1e-4)
