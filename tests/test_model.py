@@ -124,3 +124,34 @@ def test_unknown_lift_option_is_rejected(fp1):
 def test_state_shape_is_checked(fp1):
     with pytest.raises(ValueError, match="last axis of length 4"):
         rhs(np.zeros(3), fp1)
+
+
+def test_compiled_rhs_matches_the_vectorised_model(fp1, fp2):
+    from dualspin.model.compiled import (parameter_vector, rocket_delta1_rate_compiled,
+                                         rocket_delta2_rate_compiled,
+                                         rocket_divergence_compiled, rocket_rhs_compiled)
+
+    rng = np.random.default_rng(7)
+    for base in (fp1, fp2):
+        for lift in ("axial", "as_printed"):
+            p = base.replace(wy2=33.0, wz2=-12.0, cm_alpha3=20.0, cm_q3=-5.0, canard_force=0.01,
+                             canard_moment=0.02, canard_roll=0.3, lift_wind=lift)
+            pv = parameter_vector(p, np.radians(80.0))
+            for x in rng.normal(size=(5, 4)) * [0.3, 0.3, 2.0, 2.0]:
+                out = np.empty(4)
+                rocket_rhs_compiled(x, pv, out)
+                ref = rhs(x, p)
+                np.testing.assert_allclose(out, ref, rtol=1e-13, atol=1e-13)
+                assert rocket_delta1_rate_compiled(x, pv) == pytest.approx(ref[0], rel=1e-13)
+                assert rocket_delta2_rate_compiled(x, pv) == pytest.approx(ref[1], rel=1e-13)
+                assert rocket_divergence_compiled(x, pv) == pytest.approx(
+                    float(total_angle_of_attack(x[0], x[1])) - np.radians(80.0), abs=1e-14)
+
+
+def test_parameter_vector_batches(fp2):
+    from dualspin.model.compiled import PARAMETER_NAMES, parameter_vector
+
+    pv = parameter_vector(fp2.replace(wy2=np.array([0.0, 20.0, 40.0])))
+    assert pv.shape == (3, len(PARAMETER_NAMES))
+    assert np.all(pv[:, PARAMETER_NAMES.index("wy2")] == [0.0, 20.0, 40.0])
+    assert np.all(pv[:, PARAMETER_NAMES.index("divergence_bound")] == np.pi / 2)

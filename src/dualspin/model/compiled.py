@@ -1,0 +1,127 @@
+r"""The angular-motion right-hand side as a compiled kernel for batched integration.
+
+The equations are those of :mod:`dualspin.model.equations` (MODEL.md, eq. 17), written
+for one state at a time so that numba can compile them; the batched integrator of
+the engine calls :func:`rocket_rhs_compiled` once per stage per trajectory.
+
+A parameter set travels as one float64 vector ordered as :data:`PARAMETER_NAMES`:
+the fields of :class:`~dualspin.model.RocketParameters` (SI units, see its table),
+then ``lift_wind_axial`` (1 for ``lift_wind = "axial"``, 0 for ``"as_printed"``)
+and ``divergence_bound`` [rad], the total angle of attack beyond which the motion
+counts as divergent (:func:`rocket_divergence_compiled` > 0).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .parameters import FIELD_SPECS, RocketParameters
+
+__all__ = ["PARAMETER_NAMES", "parameter_vector", "rocket_rhs_compiled",
+           "rocket_divergence_compiled", "rocket_delta1_rate_compiled",
+           "rocket_delta2_rate_compiled"]
+
+#: Order of the entries of a compiled parameter vector.
+PARAMETER_NAMES: tuple[str, ...] = tuple(FIELD_SPECS) + ("lift_wind_axial", "divergence_bound")
+_I = {name: k for k, name in enumerate(PARAMETER_NAMES)}
+
+
+def parameter_vector(p: RocketParameters, divergence_bound: float = math.pi / 2) -> np.ndarray:
+    """Pack ``p`` into vectors of shape ``p.shape + (len(PARAMETER_NAMES),)``.
+
+    ``divergence_bound`` [rad] may be a number or an array broadcasting with ``p``.
+    """
+    shape = np.broadcast_shapes(p.shape, np.shape(divergence_bound))
+    out = np.empty(shape + (len(PARAMETER_NAMES),))
+    for name in FIELD_SPECS:
+        out[..., _I[name]] = getattr(p, name)
+    out[..., _I["lift_wind_axial"]] = 1.0 if p.lift_wind == "axial" else 0.0
+    out[..., _I["divergence_bound"]] = divergence_bound
+    return out
+
+
+# Indices as module constants: numba freezes globals at compile time.
+_SPEED, _SPIN, _CD, _CY, _RHO, _A, _CA = (_I[k] for k in (
+    "speed", "spin_rate", "cd", "cl_alpha", "density", "inertia_transverse", "inertia_axial"))
+_MZ0, _MZZ0, _MY, _MASS, _LEN, _DIAM, _LDAMP = (_I[k] for k in (
+    "cm_alpha", "cm_q", "cm_magnus", "mass", "length", "diameter", "damping_length"))
+_MZ2, _MZZ2, _CFW, _CN, _CM, _GAMMA = (_I[k] for k in (
+    "cm_alpha3", "cm_q3", "canard_spin_momentum", "canard_force", "canard_moment", "canard_roll"))
+_WX, _WY, _WZ, _AXIAL, _BOUND = (_I[k] for k in (
+    "wx2", "wy2", "wz2", "lift_wind_axial", "divergence_bound"))
+
+
+@njit(cache=True)
+def _total_angle(c1, s1, c2, s2):
+    return math.atan2(math.sqrt(s1 * s1 + c1 * c1 * s2 * s2), c1 * c2)
+
+
+@njit(cache=True)
+def rocket_rhs_compiled(x, p, out):
+    """Write ``dx/dt`` of the state ``x = (δ1, δ2, ωη, ωζ)`` into ``out`` (eq. 17)."""
+    c1, s1 = math.cos(x[0]), math.sin(x[0])
+    c2, s2 = math.cos(x[1]), math.sin(x[1])
+    t2 = s2 / c2
+    we, wz = x[2], x[3]
+    wy2, wz2 = p[_WY], p[_WZ]
+    u = p[_SPEED] - p[_WX]
+    vr = math.sqrt(u * u + wy2 * wy2 + wz2 * wz2)
+    q = p[_RHO] * math.pi * p[_DIAM] ** 2 / 8.0
+    K = q * p[_LEN] / p[_A]
+    P = (p[_CA] * p[_SPIN] + p[_CFW]) / p[_A]
+    vrx = u * c1 * c2 - wy2 * s1 * c2 - wz2 * s2
+    vry = -u * s1 - wy2 * c1
+    vrz = -u * c1 * s2 + wy2 * s1 * s2 - wz2 * c2
+    delta = _total_angle(c1, s1, c2, s2)
+    mz = p[_MZ0] + p[_MZ2] * delta * delta
+    mzz = p[_MZZ0] + p[_MZZ2] * delta * delta
+    if p[_AXIAL] != 0.0:
+        ky = vrx
+        kz = vrx
+    else:
+        ky = vry
+        kz = vrz
+    cg, sg = math.cos(p[_GAMMA]), math.sin(p[_GAMMA])
+    cy, cn, vr2 = p[_CY], p[_CN], vr * vr
+    fy = (q * p[_CD] * vr * wy2 + q * cy * (vr2 * c2 * s1 + ky * wy2)
+          + q * vr2 * cn * (c1 * cg - s1 * s2 * sg))
+    fz = q * p[_CD] * vr * wz2 + q * cy * (vr2 * s2 + kz * wz2) + q * vr2 * cn * c2 * sg
+    mv = p[_MASS] * p[_SPEED]
+    ell, magnus = p[_LDAMP], p[_DIAM] * p[_SPIN] * p[_MY]
+    out[0] = wz / c2 - fy / mv
+    out[1] = -we - fz / (mv * c1)
+    out[2] = (K * (vr * vrz * mz - ell * vr * we * mzz - vry * magnus)
+              - P * wz + wz * wz * t2 - K * vr2 * p[_CM] * sg)
+    out[3] = (K * (-vr * vry * mz - ell * vr * wz * mzz - vrz * magnus)
+              + P * we - wz * we * t2 + K * vr2 * p[_CM] * cg)
+
+
+@njit(cache=True)
+def rocket_divergence_compiled(x, p):
+    """Total angle of attack minus the divergence bound [rad]; > 0 means divergent."""
+    return _total_angle(math.cos(x[0]), math.sin(x[0]), math.cos(x[1]), math.sin(x[1])) - p[_BOUND]
+
+
+@njit(cache=True)
+def rocket_delta1_rate_compiled(x, p):
+    """dδ1/dt [rad/s]: crossed from positive to negative at the maxima of δ1.
+
+    The surface dδ1/dt = 0 is the Poincaré section of the δ1 sequences: a limit cycle
+    crosses it at one point per turn (its upper extreme), a decaying motion at a
+    sequence of points that closes on the equilibrium, and it needs no knowledge of
+    where the equilibrium lies.
+    """
+    out = np.empty(4)
+    rocket_rhs_compiled(x, p, out)
+    return out[0]
+
+
+@njit(cache=True)
+def rocket_delta2_rate_compiled(x, p):
+    """dδ2/dt [rad/s]: the section of the δ2 sequences (maxima of δ2)."""
+    out = np.empty(4)
+    rocket_rhs_compiled(x, p, out)
+    return out[1]
