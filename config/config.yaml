@@ -99,3 +99,122 @@ studies:
         rounding: 0.005           # half a unit in the last printed digit of Table 3
         perturbations: 200        # refits on uniformly perturbed tables
         seed: 20250728
+
+  # Figs. 6, 8-11: phase trajectory projection sequences (PAPER.md 4.2). For each value of the
+  # swept parameter the trajectory from the initial state is integrated, the transient dropped,
+  # and the projected angle sampled at a fixed interval (the paper: every 50th of 3000 points
+  # over 7 s). Each value is classed settled / oscillating / diverged; where the class changes
+  # the step is refined by bisection down to `refine`. Cases may override duration, transient
+  # and sample_interval. `fixed` overrides parameters of the feature point for the whole case.
+  projection_sequence:
+    duration: {value: 7.0, unit: s}
+    transient: {value: 3.5, unit: s}
+    sample_interval: {value: 0.11666666666666667, unit: s}
+    settle_tolerance: {value: 0.01, unit: deg}     # half-range below which the projection is a point
+    # The damping-moment cases (Fig. 11) diverge slowly: they run for 896 s, the end time at
+    # which their thresholds converge (threshold study), and keep the last 7 s.
+    cases:
+      fp1_rho:       {feature_point: FP1, figure: [fig6, fig8], component: delta1, claims: {onset: hopf.rho.protocol},
+                      sweep: {parameter: density, start: 0.1, stop: 1.2, step: 0.02, refine: 0.001, unit: kg m-3}}
+      fp1_rho_wy20:  {feature_point: FP1, figure: fig8, component: delta1, fixed: {wy2: {value: 20.0, unit: m s-1}},
+                      sweep: {parameter: density, start: 0.1, stop: 1.2, step: 0.02, refine: 0.001, unit: kg m-3}}
+      fp1_rho_wy40:  {feature_point: FP1, figure: fig8, component: delta1, fixed: {wy2: {value: 40.0, unit: m s-1}},
+                      sweep: {parameter: density, start: 0.1, stop: 1.2, step: 0.02, refine: 0.001, unit: kg m-3}}
+      fp1_wy_linear: {feature_point: FP1, figure: fig9, component: delta1, claims: {no_divergence: seq.fp1_wy_linear.no_divergence},
+                      sweep: {parameter: wy2, start: 0.0, stop: 60.0, step: 1.0, refine: 0.05, unit: m s-1}}
+      fp2_mz2_wy60:  {feature_point: FP2, figure: fig10, panel: a, component: delta1, claims: {divergence: thr.mz2.wy60.sequence}, fixed: {wy2: {value: 60.0, unit: m s-1}},
+                      sweep: {parameter: cm_alpha3, start: 0.0, stop: 30.0, step: 0.5, refine: 0.01, unit: rad-3}}
+      fp2_mz2_wz60:  {feature_point: FP2, figure: fig10, panel: b, component: delta1, claims: {divergence: thr.mz2.wz60.sequence}, fixed: {wz2: {value: 60.0, unit: m s-1}},
+                      sweep: {parameter: cm_alpha3, start: 0.0, stop: 30.0, step: 0.5, refine: 0.01, unit: rad-3}}
+      fp2_wy_mz2_30: {feature_point: FP2, figure: fig10, panel: c, component: delta1, claims: {divergence: thr.wy.mz2_30.sequence}, fixed: {cm_alpha3: {value: 30.0, unit: rad-3}},
+                      sweep: {parameter: wy2, start: 0.0, stop: 60.0, step: 1.0, refine: 0.05, unit: m s-1}}
+      fp2_wz_mz2_30: {feature_point: FP2, figure: fig10, panel: d, component: delta1, claims: {divergence: thr.wz.mz2_30.sequence}, fixed: {cm_alpha3: {value: 30.0, unit: rad-3}},
+                      sweep: {parameter: wz2, start: 0.0, stop: 60.0, step: 1.0, refine: 0.05, unit: m s-1}}
+      fp2_mzz2_wy60: {feature_point: FP2, figure: fig11, panel: a, component: delta1, claims: {divergence: thr.mzz2.wy60.sequence}, fixed: {wy2: {value: 60.0, unit: m s-1}},
+                      duration: {value: 896.0, unit: s}, transient: {value: 889.0, unit: s},
+                      sweep: {parameter: cm_q3, start: -30.0, stop: 0.0, step: 0.5, refine: 0.01, unit: rad-2}}
+      fp2_mzz2_wz60: {feature_point: FP2, figure: fig11, panel: b, component: delta1, claims: {divergence: thr.mzz2.wz60.sequence}, fixed: {wz2: {value: 60.0, unit: m s-1}},
+                      duration: {value: 896.0, unit: s}, transient: {value: 889.0, unit: s},
+                      sweep: {parameter: cm_q3, start: -30.0, stop: 0.0, step: 0.5, refine: 0.01, unit: rad-2}}
+      fp2_wy_mzz2_m25: {feature_point: FP2, figure: fig11, panel: c, component: delta1, claims: {divergence: thr.wy.mzz2_m25.sequence}, fixed: {cm_q3: {value: -25.0, unit: rad-2}},
+                        duration: {value: 896.0, unit: s}, transient: {value: 889.0, unit: s},
+                        sweep: {parameter: wy2, start: 0.0, stop: 60.0, step: 1.0, refine: 0.05, unit: m s-1}}
+      fp2_wz_mzz2_m25: {feature_point: FP2, figure: fig11, panel: d, component: delta1, claims: {divergence: thr.wz.mzz2_m25.sequence}, fixed: {cm_q3: {value: -25.0, unit: rad-2}},
+                        duration: {value: 896.0, unit: s}, transient: {value: 889.0, unit: s},
+                        sweep: {parameter: wz2, start: 0.0, stop: 60.0, step: 1.0, refine: 0.05, unit: m s-1}}
+
+  # Section 4.4: the value of one parameter at which the motion diverges (total angle of attack
+  # above divergence_bound before the end time), by bisection inside a bracket that is checked
+  # first. The end time starts at `end_time` and doubles until the bracket moves by less than
+  # `convergence` (relative) or `max_end_time` is reached. Each threshold is also found for the
+  # 16 sign combinations of the initial state's magnitudes, at the converged end time.
+  threshold:
+    end_time: {value: 7.0, unit: s}
+    max_end_time: {value: 896.0, unit: s}
+    convergence: 0.002
+    cases:
+      mz2_wind60:
+        feature_point: FP2
+        order_claim: thr.mz2_wind60.wz_first     # the paper: w_z2 destabilises before w_y2
+        figure: fig10
+        variants:
+          - {claim: thr.mz2.wy60, panel: a, fixed: {wy2: {value: 60.0, unit: m s-1}},
+             sweep: {parameter: cm_alpha3, lower: 0.0, upper: 60.0, tolerance: 0.005, unit: rad-3}}
+          - {claim: thr.mz2.wz60, panel: b, fixed: {wz2: {value: 60.0, unit: m s-1}},
+             sweep: {parameter: cm_alpha3, lower: 0.0, upper: 60.0, tolerance: 0.005, unit: rad-3}}
+      wind_mz2_30:
+        feature_point: FP2
+        order_claim: thr.wind_mz2_30.wz_first     # the paper: w_z2 destabilises before w_y2
+        figure: fig10
+        variants:
+          - {claim: thr.wy.mz2_30, panel: c, fixed: {cm_alpha3: {value: 30.0, unit: rad-3}},
+             sweep: {parameter: wy2, lower: 0.0, upper: 120.0, tolerance: 0.01, unit: m s-1}}
+          - {claim: thr.wz.mz2_30, panel: d, fixed: {cm_alpha3: {value: 30.0, unit: rad-3}},
+             sweep: {parameter: wz2, lower: 0.0, upper: 120.0, tolerance: 0.01, unit: m s-1}}
+      mzz2_wind60:
+        feature_point: FP2
+        order_claim: thr.mzz2_wind60.wz_first     # the paper: w_z2 destabilises before w_y2
+        figure: fig11
+        variants:
+          - {claim: thr.mzz2.wy60, panel: a, fixed: {wy2: {value: 60.0, unit: m s-1}},
+             sweep: {parameter: cm_q3, lower: -60.0, upper: 0.0, tolerance: 0.005, unit: rad-2}}
+          - {claim: thr.mzz2.wz60, panel: b, fixed: {wz2: {value: 60.0, unit: m s-1}},
+             sweep: {parameter: cm_q3, lower: -60.0, upper: 0.0, tolerance: 0.005, unit: rad-2}}
+      wind_mzz2_m25:    # the paper prints mzz2 = 25; MODEL.md: Table 5 case 3, i.e. -25
+        feature_point: FP2
+        order_claim: thr.wind_mzz2_m25.wz_first
+        figure: fig11
+        variants:
+          - {claim: thr.wy.mzz2_m25, panel: c, fixed: {cm_q3: {value: -25.0, unit: rad-2}},
+             sweep: {parameter: wy2, lower: 0.0, upper: 120.0, tolerance: 0.01, unit: m s-1}}
+          - {claim: thr.wz.mzz2_m25, panel: d, fixed: {cm_q3: {value: -25.0, unit: rad-2}},
+             sweep: {parameter: wz2, lower: 0.0, upper: 120.0, tolerance: 0.01, unit: m s-1}}
+
+  # Section 4.3 by rigorous methods: the equilibrium followed in air density with its
+  # eigenvalues, the Hopf point (Re lambda = 0, refined by root finding) with its first
+  # Lyapunov coefficient, the periodic orbits born there (shooting, Floquet multipliers,
+  # pseudo-arclength continuation through folds), and, at the density of the paper's Fig. 7,
+  # the paper's protocol (7-s window) beside a long run.
+  hopf:
+    branch: {start: 1.2, stop: 0.1, step: 0.01, unit: kg m-3}
+    portrait_density: {value: 0.35, unit: kg m-3}
+    protocol_duration: {value: 7.0, unit: s}
+    protocol_transient: {value: 3.5, unit: s}
+    protocol_sample_interval: {value: 0.11666666666666667, unit: s}   # the paper's sampling
+    long_duration: {value: 600.0, unit: s}
+    cycle_steps: 20        # periodic orbits continued from the Hopf point (0: none)
+    cases:
+      fp1_rho:      {feature_point: FP1,
+                     claims: {hopf_point: hopf.rho, cycle_amplitude: hopf.cycle_amplitude,
+                              protocol_amplitude: hopf.cycle_amplitude.protocol, lyapunov: hopf.first_lyapunov,
+                              fold: hopf.cycle_fold}}
+      fp1_rho_wy20: {feature_point: FP1, cycle_steps: 0, fixed: {wy2: {value: 20.0, unit: m s-1}}, claims: {hopf_point: hopf.rho.wy20}}
+      fp1_rho_wy40: {feature_point: FP1, cycle_steps: 0, fixed: {wy2: {value: 40.0, unit: m s-1}}, claims: {hopf_point: hopf.rho.wy40}}
+
+  # Fig. 12: the trajectory near the static-moment threshold, with the angle delta_c at which
+  # the total static moment changes sign and the oscillation amplitude delta_m.
+  critical_trajectory:
+    cases:
+      fp2_mz2_22p7: {feature_point: FP2, figure: fig12,
+                     fixed: {cm_alpha3: {value: 22.7, unit: rad-3}, wy2: {value: 60.0, unit: m s-1}},
+                     duration: {value: 7.0, unit: s}, sample_interval: {value: 0.001, unit: s}}

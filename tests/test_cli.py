@@ -47,3 +47,21 @@ def test_check_reproduction_fails_on_a_deviating_claim(tmp_path, capsys):
         main(["check-reproduction", str(table)])
     assert info.value.code == 1
     assert "FAILED: 1 claim(s)" in capsys.readouterr().err
+
+
+def test_check_reproduction_catches_a_moved_reference_result(tmp_path, capsys):
+    from dualspin.paper import reference_values
+
+    ref = reference_values()
+    rows = ["claim,paper,reproduced,unit,abs_diff,rel_diff,tolerance,verdict,note,expect,statement"]
+    for cid, r in ref.iterrows():
+        value = "" if cid != "hopf.rho" else str(r["value"] + 10 * r["tolerance"])
+        value = value or ("" if r["value"] != r["value"] else str(r["value"]))
+        rows.append(f"{cid},0.5,{value},{r['unit']},,,±0.05,deviates,,deviate,s")
+    table = tmp_path / "r.csv"
+    table.write_text("\n".join(rows) + "\n")
+    with pytest.raises(SystemExit):
+        main(["check-reproduction", str(table)])
+    err = capsys.readouterr().err
+    assert "REGRESSION: hopf.rho:" in err and err.count("REGRESSION") == 1
+    assert main(["check-reproduction", "--no-reference", str(table)]) == 0

@@ -141,3 +141,71 @@ def test_divergent_trajectory_is_a_result_not_an_error(config):
     t = float(ds["t_diverged"][1])
     assert 0 < t < 7.0
     assert np.all(np.isnan(ds["delta1"][1].values[ds.time.values > t + 0.01]))
+
+
+# -- section 4.3-4.4 studies on shortened cases ------------------------------------------
+
+def _slice(config, study, case, **changes):
+    s = cfg.case_slice(config, study, case)
+    s["study"]["spec"].update(changes.pop("spec", {}))
+    s["study"]["settings"].update(changes.pop("settings", {}))
+    return s
+
+
+def test_static_moment_threshold_study_brackets_and_orders(config):
+    from dualspin.studies import threshold_study
+
+    s = _slice(config, "threshold", "mz2_wind60",
+               settings={"max_end_time": {"value": 7.0, "unit": "s"}})
+    ds = threshold_study(s)
+    lo, hi = ds["critical_lower"].values, ds["critical_upper"].values
+    assert np.all(hi - lo <= 0.005 + 1e-12) and np.all(lo < hi)
+    # Paper: 22.78 (wy2) and 18.66 (wz2); this model lands within 10 %.
+    np.testing.assert_allclose(ds["critical"].values, [22.78, 18.66], rtol=0.10)
+    assert ds["critical_by_sign"].shape == (2, 16)
+    default = ds.attrs["default_sign_pattern"]
+    k = list(ds["sign_pattern"].values).index(default)
+    np.testing.assert_allclose(ds["critical_by_sign"].values[:, k], ds["critical"].values,
+                               atol=0.006)
+    order = ds.sel(claim="thr.mz2_wind60.wz_first")
+    assert order["claim_pass"].item() == 1.0
+
+
+def test_sequence_study_finds_the_divergence_edge_of_its_threshold(config):
+    from dualspin.studies import projection_sequence_study
+
+    sweep = {"parameter": "cm_alpha3", "start": 18.0, "stop": 24.0, "step": 1.0, "refine": 0.05,
+             "unit": "rad-3"}
+    ds = projection_sequence_study(_slice(config, "projection_sequence", "fp2_mz2_wy60",
+                                          spec={"sweep": sweep}))
+    assert ds["projection"].attrs["units"] == "deg"
+    edge = ds.sel(claim="thr.mz2.wy60.sequence")["claim_value"].item()
+    assert 21.0 < edge < 22.0
+    assert set(np.unique(ds["status"].values)) <= {0, 1, 2}
+    diverged = ds["status"].values == 2
+    assert np.all(np.isnan(ds["projection"].values[diverged][:, -1]))
+    assert np.all(ds["value"].values[diverged] > edge)
+
+
+def test_critical_trajectory_reports_delta_c_and_the_near_threshold_amplitude(config):
+    from dualspin.studies import critical_trajectory
+
+    ds = critical_trajectory(cfg.case_slice(config, "critical_trajectory", "fp2_mz2_22p7"))
+    assert ds["delta_c"].item() == pytest.approx(np.degrees(np.sqrt(4.51 / 22.7)))
+    near = ds["near_delta_m"].item()
+    assert np.isfinite(near) and abs(near - ds["near_delta_c"].item()) < 2.0
+
+
+def test_hopf_study_finds_the_subcritical_point_and_the_protocol_amplitude(config):
+    from dualspin.studies import hopf_study
+
+    s = _slice(config, "hopf", "fp1_rho", spec={"cycle_steps": 3},
+               settings={"branch": {"start": 0.5, "stop": 0.2, "step": 0.02, "unit": "kg m-3"},
+                         "long_duration": {"value": 60.0, "unit": "s"}})
+    ds = hopf_study(s)
+    assert ds["hopf_density"].item() == pytest.approx(0.28907, abs=1e-4)
+    assert ds.attrs["criticality"] == "subcritical"
+    eig = ds["eig_real"].values
+    assert np.nanmax(eig[ds["density"].values > 0.3]) < 0 < np.nanmax(eig[ds["density"].values < 0.28])
+    assert ds["cycle_stable"].size >= 2 and not ds["cycle_stable"].values.any()
+    assert ds["amplitude_protocol"].item() == pytest.approx(1.53, abs=0.05)

@@ -32,6 +32,10 @@ TITLES = {
     "equilibrium_branch": "Equilibrium of the angular motion versus wind speed (Fig. 4)",
     "eigenvalues": "Jacobian eigenvalues at the equilibrium under wind (Table 3)",
     "calibration": "Calibration of omitted rocket parameters against Table 3",
+    "projection_sequence": "Phase trajectory projection sequence over one parameter (Figs. 6, 8-11)",
+    "threshold": "Critical parameter values for divergence of the angular motion (section 4.4)",
+    "hopf": "Hopf bifurcation in air density: equilibrium branch, Lyapunov coefficient, cycles",
+    "critical_trajectory": "Trajectory near the static-moment threshold (Fig. 12)",
 }
 
 
@@ -79,7 +83,8 @@ def cmd_reproduction(args) -> None:
 def cmd_check(args) -> None:
     import pandas as pd
 
-    from .reproduction import failed_claims
+    from .paper import reference_values
+    from .reproduction import failed_claims, reference_failures
 
     table = pd.read_csv(args.table, dtype={"expect": str, "note": str, "tolerance": str})
     table = table.fillna({"expect": "", "note": "", "tolerance": ""})
@@ -90,9 +95,16 @@ def cmd_check(args) -> None:
               f"reproduced {row['reproduced']:.6g}  ({row['tolerance']})")
     if len(pending):
         print(f"{len(pending)} claim(s) not computed yet: {', '.join(pending['claim'])}")
+    moved = [] if args.no_reference else reference_failures(table, reference_values())
+    if not args.no_reference:
+        print(f"{len(reference_values()) - len(moved)} of {len(reference_values())} pinned "
+              f"reference results unchanged")
+    for msg in moved:
+        print(f"REGRESSION: {msg}", file=sys.stderr)
     if len(bad):
         print(f"FAILED: {len(bad)} claim(s) expected to reproduce do not: "
               f"{', '.join(bad['claim'])}", file=sys.stderr)
+    if len(bad) or moved:
         raise SystemExit(1)
     computed = (table["expect"] == "reproduce") & (table["verdict"] != "pending")
     print(f"all {int(computed.sum())} computed claims expected to reproduce are within tolerance")
@@ -111,6 +123,25 @@ def cmd_figure(args) -> None:
     else:
         FIGURES[args.name]([read_dataset(p) for p in args.inputs], args.out)
     log.info("figure %s written to %s.*", args.name, args.out)
+
+
+def cmd_report(args) -> None:
+    """The self-contained HTML reproduction report (``dualspin report --out FILE ...``)."""
+    from .report import write_report
+
+    if args.config_json is not None:
+        config = json.loads(args.config_json)
+    elif args.config is not None:
+        config = cfg.load_config(args.config, args.schema)
+    else:
+        config = None
+    try:
+        write_report(args.out, args.table, args.figures, args.datasets, config)
+    except ValueError as exc:           # a bad input file: one line naming it, no traceback
+        print(f"dualspin report: error: {exc}", file=sys.stderr)
+        raise SystemExit(2) from None
+    log.info("report written to %s (%d figures, %d outputs)", args.out, len(args.figures),
+             len(args.datasets))
 
 
 def cmd_validate(args) -> None:
@@ -144,6 +175,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("check-reproduction", help="fail if an expected claim deviates")
     p.add_argument("table")
     p.add_argument("--strict", action="store_true", help="also fail on claims not computed")
+    p.add_argument("--no-reference", action="store_true",
+                   help="skip the pinned reference results (data/reference_values.csv)")
     p.set_defaults(func=cmd_check)
 
     p = sub.add_parser("figure", help="draw a paper figure from study outputs")
@@ -151,6 +184,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="output path without extension")
     p.add_argument("inputs", nargs="+")
     p.set_defaults(func=cmd_figure)
+
+    p = sub.add_parser("report", help="write the self-contained HTML reproduction report")
+    p.add_argument("--out", required=True, help="HTML file to write")
+    p.add_argument("--table", required=True, help="the reproduction table (CSV)")
+    p.add_argument("--figures", nargs="*", default=[], help="figure images (PNG)")
+    p.add_argument("--datasets", nargs="*", default=[], help="study outputs (NetCDF)")
+    conf = p.add_mutually_exclusive_group()
+    conf.add_argument("--config", help="YAML configuration file")
+    conf.add_argument("--config-json", help="the configuration as JSON (from the workflow)")
+    p.add_argument("--schema", help="JSON schema for --config")
+    p.set_defaults(func=cmd_report)
 
     p = sub.add_parser("validate-config", help="check a configuration file")
     p.add_argument("config")

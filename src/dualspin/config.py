@@ -28,16 +28,21 @@ import yaml
 from .model import FIELD_SPECS, ParameterError, RocketParameters
 
 __all__ = ["ConfigError", "load_config", "validate", "parameters_for", "initial_state",
-           "divergence_bound", "case_slice", "slice_sha256", "STUDIES", "default_schema_path"]
+           "divergence_bound", "case_slice", "slice_sha256", "STUDIES", "default_schema_path",
+           "overrides", "setting"]
 
-STUDIES = ("phase_trajectories", "equilibrium_branch", "eigenvalues", "calibration")
+STUDIES = ("phase_trajectories", "equilibrium_branch", "eigenvalues", "calibration",
+           "projection_sequence", "threshold", "hopf", "critical_trajectory")
 ANGLE_UNITS = {"deg": math.pi / 180.0, "rad": 1.0}
 INITIAL_STATE_UNITS = {"delta1": "angle", "delta2": "angle", "omega_eta": "rad s-1",
                        "omega_zeta": "rad s-1"}
 #: Coefficients that belong to one flight condition (not to the airframe).
 FEATURE_POINT_KEYS = ("speed", "spin_rate", "cd", "cl_alpha", "density", "cm_alpha", "cm_q",
                       "cm_magnus")
-SETTING_UNITS = {"duration": "s", "sample_interval": "s", "max": "m s-1", "step": "m s-1"}
+SETTING_UNITS = {"duration": "s", "sample_interval": "s", "max": "m s-1", "step": "m s-1",
+                 "transient": "s", "settle_tolerance": "deg", "end_time": "s", "max_end_time": "s",
+                 "portrait_density": "kg m-3", "protocol_duration": "s", "protocol_transient": "s", "protocol_sample_interval": "s",
+                 "long_duration": "s"}
 
 
 class ConfigError(ValueError):
@@ -133,10 +138,20 @@ def _unit_errors(config: dict) -> list[str]:
         for key, entry in block.items():
             if key in SETTING_UNITS:
                 expect(("studies", study, key), entry, SETTING_UNITS[key])
+        if study == "hopf" and "branch" in block:
+            expect(("studies", study, "branch"), block["branch"], FIELD_SPECS["density"].unit)
         for case, spec in block.get("cases", {}).items():
+            path = ("studies", study, "cases", case)
             for key, entry in spec.items():
                 if key in SETTING_UNITS and isinstance(entry, dict):
-                    expect(("studies", study, "cases", case, key), entry, SETTING_UNITS[key])
+                    expect(path + (key,), entry, SETTING_UNITS[key])
+            parts = [(path, spec)] + [(path + ("variants", i), v)
+                                      for i, v in enumerate(spec.get("variants", []))]
+            for where, part in parts:
+                for name, entry in part.get("fixed", {}).items():
+                    expect(where + ("fixed", name), entry, FIELD_SPECS[name].unit)
+                if "sweep" in part:
+                    expect(where + ("sweep",), part["sweep"], FIELD_SPECS[part["sweep"]["parameter"]].unit)
     return errors
 
 
@@ -161,12 +176,73 @@ def _reference_errors(config: dict) -> list[str]:
                 if spec["step"]["value"] > spec["max"]["value"]:
                     errors.append(f"config key 'studies.{study}.cases.{case}.step.value' = "
                                   f"{spec['step']['value']!r}: must be <= max ({spec['max']['value']})")
+    errors += _range_errors(config)
     sample = config.get("studies", {}).get("phase_trajectories")
     if sample and sample["sample_interval"]["value"] > sample["duration"]["value"]:
         errors.append(f"config key 'studies.phase_trajectories.sample_interval.value' = "
                       f"{sample['sample_interval']['value']!r}: must be <= duration "
                       f"({sample['duration']['value']} s)")
     return errors
+
+
+def _range_errors(config: dict) -> list[str]:
+    """Orderings between settings: sweep ends, brackets, windows."""
+    errors = []
+    studies = config.get("studies", {})
+
+    def need(ok: bool, key: str, value, rule: str):
+        if not ok:
+            errors.append(f"config key '{key}' = {value!r}: must be {rule}")
+
+    seq = studies.get("projection_sequence")
+    if seq:
+        for case, spec in seq["cases"].items():
+            key = f"studies.projection_sequence.cases.{case}"
+            sw = spec["sweep"]
+            need(sw["stop"] > sw["start"], f"{key}.sweep.stop", sw["stop"],
+                 f"> sweep.start ({sw['start']})")
+            need(sw["step"] <= sw["stop"] - sw["start"], f"{key}.sweep.step", sw["step"],
+                 f"<= stop - start ({sw['stop'] - sw['start']:g})")
+            need(sw["refine"] <= sw["step"], f"{key}.sweep.refine", sw["refine"],
+                 f"<= sweep.step ({sw['step']})")
+            dur, tr = setting(seq, spec, "duration"), setting(seq, spec, "transient")
+            need(tr < dur, f"{key}.transient", tr, f"< duration ({dur} s)")
+            dt = setting(seq, spec, "sample_interval")
+            need(dt <= dur - tr, f"{key}.sample_interval", dt,
+                 f"<= duration - transient ({dur - tr:g} s)")
+    thr = studies.get("threshold")
+    if thr:
+        need(thr["end_time"]["value"] <= thr["max_end_time"]["value"],
+             "studies.threshold.end_time.value", thr["end_time"]["value"],
+             f"<= max_end_time ({thr['max_end_time']['value']} s)")
+        for case, spec in thr["cases"].items():
+            for i, var in enumerate(spec["variants"]):
+                sw, key = var["sweep"], f"studies.threshold.cases.{case}.variants.{i}.sweep"
+                need(sw["upper"] > sw["lower"], f"{key}.upper", sw["upper"],
+                     f"> lower ({sw['lower']})")
+                need(sw["tolerance"] < sw["upper"] - sw["lower"], f"{key}.tolerance",
+                     sw["tolerance"], f"< upper - lower ({sw['upper'] - sw['lower']:g})")
+    hopf = studies.get("hopf")
+    if hopf:
+        br = hopf["branch"]
+        need(br["start"] != br["stop"], "studies.hopf.branch.stop", br["stop"],
+             f"different from start ({br['start']})")
+        need(br["step"] <= abs(br["stop"] - br["start"]), "studies.hopf.branch.step", br["step"],
+             f"<= |stop - start| ({abs(br['stop'] - br['start']):g})")
+        need(hopf["protocol_transient"]["value"] < hopf["protocol_duration"]["value"],
+             "studies.hopf.protocol_transient.value", hopf["protocol_transient"]["value"],
+             f"< protocol_duration ({hopf['protocol_duration']['value']} s)")
+    return errors
+
+
+def setting(block: dict, spec: dict, key: str) -> float:
+    """A study setting's value, the case's own if it overrides the study's."""
+    return float(spec[key]["value"] if key in spec else block[key]["value"])
+
+
+def overrides(fixed: dict | None) -> dict[str, float]:
+    """Parameter overrides ``{field: value}`` from a case's ``fixed`` block (units checked)."""
+    return {name: float(entry["value"]) for name, entry in (fixed or {}).items()}
 
 
 def validate(config: dict, schema_path: str | Path | None = None) -> dict:

@@ -15,7 +15,7 @@ from importlib import resources
 
 import pandas as pd
 
-__all__ = ["paper_claims", "EXPECTATIONS", "TOLERANCE_KINDS"]
+__all__ = ["paper_claims", "reference_values", "EXPECTATIONS", "TOLERANCE_KINDS"]
 
 EXPECTATIONS = ("reproduce", "deviate")
 TOLERANCE_KINDS = ("abs", "rel", "sign", "check")
@@ -30,4 +30,20 @@ def paper_claims() -> pd.DataFrame:
     if bad.any() or df["claim"].duplicated().any():
         raise ValueError("paper_claims.csv: bad expect/tolerance_kind or duplicate claim ids: "
                          f"{df.loc[bad | df['claim'].duplicated(), 'claim'].tolist()}")
+    return df.set_index("claim")
+
+
+def reference_values() -> pd.DataFrame:
+    """This pipeline's own reference results for claims it is expected *not* to reproduce.
+
+    ``data/reference_values.csv`` (columns ``claim, value, unit, tolerance, note``) pins the
+    rigorous results where the model departs from the paper (§4.3), so that a change of
+    code that moves them is caught although no paper value can.  ``value`` may be empty
+    for a claim whose result is "none found" (the reproduced value must then be NaN).
+    """
+    with resources.files("dualspin.data").joinpath("reference_values.csv").open() as fh:
+        df = pd.read_csv(fh, dtype={"note": str})
+    df["note"] = df["note"].fillna("")
+    if df["claim"].duplicated().any() or (df["tolerance"] <= 0).any():
+        raise ValueError("reference_values.csv: duplicate claim ids or a tolerance <= 0")
     return df.set_index("claim")

@@ -22,7 +22,8 @@ import xarray as xr
 
 from .paper import paper_claims
 
-__all__ = ["collect_claims", "reproduction_table", "failed_claims", "COLUMNS"]
+__all__ = ["collect_claims", "reproduction_table", "failed_claims", "reference_failures",
+           "COLUMNS"]
 
 COLUMNS = ["claim", "paper", "reproduced", "unit", "abs_diff", "rel_diff", "tolerance",
            "verdict", "note", "expect", "statement"]
@@ -110,3 +111,25 @@ def failed_claims(table: pd.DataFrame, *, strict: bool = False) -> pd.DataFrame:
     """Rows the paper expects to reproduce that deviate (and, if ``strict``, are pending)."""
     bad = {"deviates", "pending"} if strict else {"deviates"}
     return table[(table["expect"] == "reproduce") & table["verdict"].isin(bad)]
+
+
+def reference_failures(table: pd.DataFrame, reference: pd.DataFrame) -> list[str]:
+    """Claims whose reproduced value left its pinned reference value (one message each).
+
+    A reference with no value means the result must be NaN ("nothing found").
+    """
+    rows = table.set_index("claim")
+    out = []
+    for cid, ref in reference.iterrows():
+        if cid not in rows.index:
+            out.append(f"{cid}: no row in the reproduction table")
+            continue
+        got = float(rows.loc[cid, "reproduced"])
+        want = float(ref["value"])
+        if not np.isfinite(want):
+            if np.isfinite(got):
+                out.append(f"{cid}: reproduced {got:.6g}, reference: none found")
+        elif not np.isfinite(got) or abs(got - want) > float(ref["tolerance"]):
+            out.append(f"{cid}: reproduced {got:.6g}, reference {want:.6g} "
+                       f"± {float(ref['tolerance']):g} {ref['unit']}")
+    return out

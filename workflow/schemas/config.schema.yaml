@@ -70,6 +70,43 @@ $defs:
       wy2: {type: number}
       wz2: {type: number}
   case_name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_-]*$"}
+  figure_names:   # the figure(s) a case is drawn in
+    anyOf:
+      - {type: string}
+      - {type: array, minItems: 1, items: {type: string}}
+  nonnegative_setting:
+    allOf:
+      - $ref: "#/$defs/setting"
+      - properties: {value: {minimum: 0}}
+  model_field:
+    enum: [speed, spin_rate, cd, cl_alpha, density, inertia_transverse, inertia_axial, cm_alpha,
+           cm_q, cm_magnus, mass, length, diameter, cm_alpha3, cm_q3, canard_spin_momentum,
+           canard_force, canard_moment, canard_roll, wx2, wy2, wz2]
+  overrides:   # parameters of the feature point replaced for a whole case, {value, unit} each
+    type: object
+    propertyNames: {$ref: "#/$defs/model_field"}
+    additionalProperties: {$ref: "#/$defs/setting"}
+  sequence_sweep:
+    type: object
+    additionalProperties: false
+    required: [parameter, start, stop, step, refine, unit]
+    properties:
+      parameter: {$ref: "#/$defs/model_field"}
+      start: {type: number}
+      stop: {type: number}
+      step: {type: number, exclusiveMinimum: 0}
+      refine: {type: number, exclusiveMinimum: 0}
+      unit: {type: string}
+  threshold_sweep:
+    type: object
+    additionalProperties: false
+    required: [parameter, lower, upper, tolerance, unit]
+    properties:
+      parameter: {$ref: "#/$defs/model_field"}
+      lower: {type: number}
+      upper: {type: number}
+      tolerance: {type: number, exclusiveMinimum: 0}
+      unit: {type: string}
 
 properties:
   rocket:
@@ -187,3 +224,126 @@ properties:
                 rounding: {type: number, exclusiveMinimum: 0}
                 perturbations: {type: integer, minimum: 0, maximum: 100000}
                 seed: {type: integer, minimum: 0}
+      projection_sequence:
+        type: object
+        additionalProperties: false
+        required: [duration, transient, sample_interval, settle_tolerance, cases]
+        properties:
+          duration: {$ref: "#/$defs/positive_setting"}
+          transient: {$ref: "#/$defs/nonnegative_setting"}
+          sample_interval: {$ref: "#/$defs/positive_setting"}
+          settle_tolerance: {$ref: "#/$defs/positive_setting"}
+          cases:
+            type: object
+            propertyNames: {$ref: "#/$defs/case_name"}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [feature_point, component, sweep]
+              properties:
+                feature_point: {type: string}
+                figure: {$ref: "#/$defs/figure_names"}
+                panel: {type: string}
+                component: {enum: [delta1, delta2]}
+                fixed: {$ref: "#/$defs/overrides"}
+                sweep: {$ref: "#/$defs/sequence_sweep"}
+                duration: {$ref: "#/$defs/positive_setting"}
+                transient: {$ref: "#/$defs/nonnegative_setting"}
+                sample_interval: {$ref: "#/$defs/positive_setting"}
+                claims:
+                  type: object
+                  additionalProperties: false
+                  properties:
+                    onset: {type: string}
+                    divergence: {type: string}
+                    no_divergence: {type: string}
+      threshold:
+        type: object
+        additionalProperties: false
+        required: [end_time, max_end_time, convergence, cases]
+        properties:
+          end_time: {$ref: "#/$defs/positive_setting"}
+          max_end_time: {$ref: "#/$defs/positive_setting"}
+          convergence: {type: number, exclusiveMinimum: 0, maximum: 1}
+          cases:
+            type: object
+            propertyNames: {$ref: "#/$defs/case_name"}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [feature_point, variants]
+              properties:
+                feature_point: {type: string}
+                figure: {type: string}
+                order_claim: {type: string}
+                variants:
+                  type: array
+                  minItems: 1
+                  items:
+                    type: object
+                    additionalProperties: false
+                    required: [claim, sweep]
+                    properties:
+                      claim: {type: string}
+                      panel: {type: string}
+                      fixed: {$ref: "#/$defs/overrides"}
+                      sweep: {$ref: "#/$defs/threshold_sweep"}
+      hopf:
+        type: object
+        additionalProperties: false
+        required: [branch, portrait_density, protocol_duration, protocol_transient,
+                   protocol_sample_interval, long_duration, cycle_steps, cases]
+        properties:
+          branch:
+            type: object
+            additionalProperties: false
+            required: [start, stop, step, unit]
+            properties:
+              start: {type: number, exclusiveMinimum: 0}
+              stop: {type: number, exclusiveMinimum: 0}
+              step: {type: number, exclusiveMinimum: 0}
+              unit: {type: string}
+          portrait_density: {$ref: "#/$defs/positive_setting"}
+          protocol_duration: {$ref: "#/$defs/positive_setting"}
+          protocol_transient: {$ref: "#/$defs/nonnegative_setting"}
+          protocol_sample_interval: {$ref: "#/$defs/positive_setting"}
+          long_duration: {$ref: "#/$defs/positive_setting"}
+          cycle_steps: {type: integer, minimum: 0, maximum: 10000}
+          cases:
+            type: object
+            propertyNames: {$ref: "#/$defs/case_name"}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [feature_point]
+              properties:
+                feature_point: {type: string}
+                fixed: {$ref: "#/$defs/overrides"}
+                cycle_steps: {type: integer, minimum: 0, maximum: 10000}
+                claims:
+                  type: object
+                  additionalProperties: false
+                  properties:
+                    hopf_point: {type: string}
+                    cycle_amplitude: {type: string}
+                    protocol_amplitude: {type: string}
+                    lyapunov: {type: string}
+                    fold: {type: string}
+      critical_trajectory:
+        type: object
+        additionalProperties: false
+        required: [cases]
+        properties:
+          cases:
+            type: object
+            propertyNames: {$ref: "#/$defs/case_name"}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [feature_point, fixed, duration, sample_interval]
+              properties:
+                feature_point: {type: string}
+                figure: {type: string}
+                fixed: {$ref: "#/$defs/overrides"}
+                duration: {$ref: "#/$defs/positive_setting"}
+                sample_interval: {$ref: "#/$defs/positive_setting"}

@@ -16,9 +16,12 @@ import xarray as xr
 
 from .. import config as cfg
 from ..engine import System
+from ..engine.batch import CompiledSystem
 from ..model import STATE_NAMES, RocketParameters, jacobian, rhs, total_angle_of_attack
+from ..model.compiled import PARAMETER_NAMES, rocket_divergence_compiled, rocket_rhs_compiled
 
-__all__ = ["rocket_system", "ClaimSet", "wind_tag", "parameters_from_slice"]
+__all__ = ["rocket_system", "rocket_compiled_system", "ClaimSet", "wind_tag",
+           "parameters_from_slice", "case_parameters", "sign_combinations", "attrs"]
 
 DEG = 180.0 / math.pi
 
@@ -34,6 +37,36 @@ def rocket_system(divergence_bound_rad: float = math.pi / 2) -> System:
 
     return System(rhs=rhs, jacobian=jacobian, with_parameter=with_parameter,
                   state_names=STATE_NAMES, divergence=divergence)
+
+
+def rocket_compiled_system() -> CompiledSystem:
+    """The angular-motion ODE as a compiled system for batched integration.
+
+    Its parameter vectors come from :func:`dualspin.model.compiled.parameter_vector`;
+    the divergence bound travels inside them.
+    """
+    return CompiledSystem(rhs=rocket_rhs_compiled, state_names=STATE_NAMES,
+                          parameter_names=PARAMETER_NAMES, divergence=rocket_divergence_compiled)
+
+
+def case_parameters(slice_: dict, fixed: dict | None = None) -> RocketParameters:
+    """Parameters of the slice's feature point with a case's ``fixed`` overrides applied."""
+    return parameters_from_slice(slice_, **cfg.overrides(fixed))
+
+
+def sign_combinations(x0) -> tuple[np.ndarray, list[str]]:
+    """The 2**n states ``(±|x0_1|, …, ±|x0_n|)`` and their sign patterns (e.g. ``"-+-+"``)."""
+    mag = np.abs(np.asarray(x0, dtype=float))
+    n = mag.size
+    signs = np.array([[-1.0 if (k >> (n - 1 - i)) & 1 else 1.0 for i in range(n)]
+                      for k in range(2 ** n)])
+    patterns = ["".join("+" if s > 0 else "-" for s in row) for row in signs]
+    return signs * mag, patterns
+
+
+def attrs(long_name: str, units: str) -> dict[str, str]:
+    """NetCDF variable attributes."""
+    return {"long_name": long_name, "units": units}
 
 
 def parameters_from_slice(slice_: dict, **overrides) -> RocketParameters:

@@ -22,9 +22,11 @@ import numpy as np
 import xarray as xr
 
 from .. import config as cfg
-from ..engine import NewtonError, integrate, newton_equilibrium
+from ..engine import NewtonError, newton_equilibrium
+from ..engine.batch import integrate_batch
 from ..model import total_angle_of_attack
-from .common import DEG, ClaimSet, parameters_from_slice, rocket_system
+from ..model.compiled import parameter_vector
+from .common import DEG, ClaimSet, attrs, parameters_from_slice, rocket_compiled_system, rocket_system
 
 __all__ = ["phase_trajectories"]
 
@@ -38,24 +40,26 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
     winds += [{"wx2": float(w.get("wx2", 0.0)), "wy2": float(w["wy2"]), "wz2": float(w["wz2"])}
               for w in spec["winds"]]
     x0 = cfg.initial_state(slice_)
-    system = rocket_system(cfg.divergence_bound(slice_))
+    bound = cfg.divergence_bound(slice_)
+    system = rocket_system(bound)
 
-    runs = []
-    for k, wind in enumerate(winds):
-        p = parameters_from_slice(slice_, **wind)
-        traj = integrate(system, p, x0, t_end, dt)
+    params = [parameters_from_slice(slice_, **wind) for wind in winds]
+    pv = np.stack([parameter_vector(p, bound) for p in params])
+    sol = integrate_batch(rocket_compiled_system(), pv, x0, t_end, sample_interval=dt)
+    eq = []
+    for k, (wind, p) in enumerate(zip(winds, params)):
         try:
             x_eq, _ = newton_equilibrium(system, p, np.zeros(4))
         except NewtonError:
             x_eq = np.full(4, np.nan)   # no equilibrium near the origin: recorded as NaN
-        runs.append((traj, x_eq))
+        eq.append(x_eq)
         if progress:
-            status = (f"diverged at t = {traj.t_diverged:.3f} s" if traj.diverged else "bounded")
+            status = (f"diverged at t = {sol.t_diverged[k]:.3f} s" if sol.diverged[k] else "bounded")
             progress(f"run {k + 1}/{len(winds)} wy2={wind['wy2']:g} wz2={wind['wz2']:g} m/s: {status}")
 
-    time = runs[0][0].time
-    state = np.stack([r[0].state for r in runs])            # (run, time, 4)
-    eq = np.stack([r[1] for r in runs])
+    time = sol.sample_time
+    state = sol.samples                                     # (run, time, 4)
+    eq = np.stack(eq)
     d1, d2 = state[..., 0] * DEG, state[..., 1] * DEG
     with np.errstate(all="ignore"):
         centre = np.stack([(np.nanmax(a, axis=1) + np.nanmin(a, axis=1)) / 2 for a in (d1, d2)], -1)
@@ -73,9 +77,9 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
             "centre": (("run", "angle"), centre, attrs("mid-range of the angle over the window", "deg")),
             "half_range": (("run", "angle"), half_range,
                            attrs("half of the range of the angle over the window", "deg")),
-            "diverged": ("run", np.array([r[0].diverged for r in runs], dtype=np.int8),
+            "diverged": ("run", sol.diverged.astype(np.int8),
                          attrs("1 if the total angle of attack exceeded the bound", "1")),
-            "t_diverged": ("run", np.array([r[0].t_diverged for r in runs]),
+            "t_diverged": ("run", sol.t_diverged,
                            attrs("time of divergence (NaN if bounded)", "s")),
         },
         coords={
@@ -87,14 +91,10 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
         },
         attrs={"feature_point": spec["feature_point"], "case": slice_["study"]["case"],
                "initial_state": str(x0.tolist()),
-               "integrator": "scipy DOP853, rtol 1e-10, atol 1e-12"},
+               "integrator": "dualspin batch DOP853, rtol 1e-10, atol 1e-12"},
     )
     claims = _single_component_claims(slice_["study"]["case"], winds, centre, half_range)
     return xr.merge([ds, claims.to_dataset()], combine_attrs="override") if claims.ids else ds
-
-
-def attrs(long_name: str, units: str) -> dict[str, str]:
-    return {"long_name": long_name, "units": units}
 
 
 def _single_component_claims(case: str, winds: list[dict], centre: np.ndarray,

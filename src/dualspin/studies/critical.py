@@ -1,0 +1,104 @@
+r"""Fig. 12: the trajectory near the static-moment threshold, with δc and δm.
+
+With ``m_z(δ) = m_z0 + m_z2 δ²`` the total static moment changes sign at
+``δc = sqrt(−m_z0/m_z2)``: beyond it the moment no longer restores.  The paper runs
+the motion at m_z2 = 22.7, w_y2 = 60 m/s (just below its threshold 22.78) and finds an
+oscillation amplitude δm ≈ 25.49°, close to δc = 25.6°.
+
+This study integrates the configured case and reports δc and δm (the largest total
+angle of attack over the window; NaN when the motion diverges).  Because the
+threshold of this model need not equal the paper's, it also brackets the model's own
+critical m_z2 at the same wind and end time, and reports δm for the largest bounded
+m_z2 of that bracket: the paper's statement is about the motion *near the threshold*.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from .. import config as cfg
+from ..engine.batch import integrate_batch
+from ..engine.thresholds import critical_values
+from ..model import total_angle_of_attack
+from ..model.compiled import parameter_vector
+from .common import DEG, ClaimSet, attrs, case_parameters, rocket_compiled_system
+
+__all__ = ["critical_trajectory"]
+
+#: Relative tolerance of the model's own threshold bracket.
+THRESHOLD_TOLERANCE = 1e-4
+
+
+def critical_trajectory(slice_: dict, progress=None) -> xr.Dataset:
+    """Run the Fig. 12 case of the configuration slice."""
+    spec = slice_["study"]["spec"]
+    duration = float(spec["duration"]["value"])
+    dt = float(spec["sample_interval"]["value"])
+    p = case_parameters(slice_, spec.get("fixed"))
+    if not p.cm_alpha3 > 0 or not p.cm_alpha < 0:
+        raise cfg.ConfigError(f"case {slice_['study']['case']!r}: needs cm_alpha < 0 and "
+                              f"cm_alpha3 > 0 for delta_c to exist (have {p.cm_alpha}, {p.cm_alpha3})")
+    system = rocket_compiled_system()
+    bound = cfg.divergence_bound(slice_)
+    x0 = cfg.initial_state(slice_)
+    pv = parameter_vector(p, bound)
+
+    crit = critical_values(system, pv, "cm_alpha3", 0.0, 4.0 * p.cm_alpha3, x0, duration,
+                           tolerance=THRESHOLD_TOLERANCE * p.cm_alpha3)
+    near = pv.copy()
+    near[system.parameter_index("cm_alpha3")] = crit.bounded_side[0]
+    sol = integrate_batch(system, np.stack([pv, near]), x0, duration, sample_interval=dt)
+    state = sol.samples
+    total = total_angle_of_attack(state[..., 0], state[..., 1]) * DEG
+    with np.errstate(all="ignore"):
+        delta_m = np.where(sol.diverged, np.nan, np.nanmax(total, axis=1))
+    delta_c = float(np.sqrt(-p.cm_alpha / p.cm_alpha3) * DEG)
+    delta_c_near = float(np.sqrt(-p.cm_alpha / crit.bounded_side[0]) * DEG)
+    if progress:
+        status = (f"diverged at t = {sol.t_diverged[0]:.3f} s" if sol.diverged[0]
+                  else f"bounded, delta_m = {delta_m[0]:.3f} deg")
+        progress(f"m_z2 = {p.cm_alpha3:g}: {status}; model threshold in "
+                 f"[{crit.lower[0]:.5g}, {crit.upper[0]:.5g}]")
+
+    ds = xr.Dataset(
+        {
+            "delta1": ("time", state[0, :, 0] * DEG, attrs("pitch angle of attack delta1", "deg")),
+            "delta2": ("time", state[0, :, 1] * DEG, attrs("yaw angle of attack delta2", "deg")),
+            "omega_eta": ("time", state[0, :, 2], attrs("transverse rate omega_eta", "rad s-1")),
+            "omega_zeta": ("time", state[0, :, 3], attrs("transverse rate omega_zeta", "rad s-1")),
+            "total_aoa": ("time", total[0], attrs("total angle of attack", "deg")),
+            "near_delta1": ("time", state[1, :, 0] * DEG,
+                            attrs("delta1 just below the model's own threshold", "deg")),
+            "near_delta2": ("time", state[1, :, 1] * DEG,
+                            attrs("delta2 just below the model's own threshold", "deg")),
+            "near_total_aoa": ("time", total[1],
+                               attrs("total angle of attack just below the model's threshold", "deg")),
+            "delta_c": ((), delta_c, attrs("angle where the total static moment changes sign", "deg")),
+            "delta_m": ((), delta_m[0], attrs("largest total angle of attack (NaN if divergent)", "deg")),
+            "near_cm_alpha3": ((), crit.bounded_side[0],
+                               attrs("largest bounded m_z2 of the model's threshold bracket", "rad-3")),
+            "near_delta_c": ((), delta_c_near, attrs("delta_c at near_cm_alpha3", "deg")),
+            "near_delta_m": ((), delta_m[1], attrs("largest total angle of attack at near_cm_alpha3", "deg")),
+            "diverged": ((), np.int8(sol.diverged[0]), attrs("1 if the configured case diverged", "1")),
+            "t_diverged": ((), sol.t_diverged[0], attrs("time of divergence (NaN if bounded)", "s")),
+        },
+        coords={"time": ("time", sol.sample_time, attrs("time since the wind step", "s"))},
+        attrs={"feature_point": spec["feature_point"], "case": slice_["study"]["case"],
+               "figure": spec.get("figure", ""), "cm_alpha3": p.cm_alpha3, "wy2": p.wy2,
+               "wz2": p.wz2, "initial_state": str(x0.tolist()),
+               "threshold_lower": crit.lower[0], "threshold_upper": crit.upper[0],
+               "integrator": "dualspin batch DOP853, rtol 1e-10, atol 1e-12"},
+    )
+    claims = ClaimSet()
+    claims.add("delta_c", delta_c, "deg", note=f"sqrt(-m_z0/m_z2) with m_z0 = {p.cm_alpha:g}, "
+                                                f"m_z2 = {p.cm_alpha3:g}")
+    claims.add("delta_m", delta_m[0], "deg", passed=None if np.isfinite(delta_m[0]) else False,
+               note=(f"diverged at t = {sol.t_diverged[0]:.3f} s: this model's critical m_z2 at "
+                     f"this wind is {crit.critical[0]:.4g} (< {p.cm_alpha3:g})"
+                     if sol.diverged[0] else f"largest total angle of attack over {duration:g} s"))
+    claims.add("delta_m.near_threshold", delta_m[1], "deg",
+               passed=None if np.isfinite(delta_m[1]) else False,
+               note=f"largest total angle of attack at m_z2 = {crit.bounded_side[0]:.5g}, the bounded "
+                    f"end of this model's threshold bracket (delta_c there = {delta_c_near:.3f} deg)")
+    return xr.merge([ds, claims.to_dataset()], combine_attrs="override")

@@ -1,0 +1,237 @@
+r"""§4.3 by rigorous methods: the Hopf bifurcation of the equilibrium in air density.
+
+The equilibrium of the case (feature point, wind) is followed in ρ over the configured
+branch; along it the eigenvalues of the Jacobian are stored.  Where a complex pair
+crosses the imaginary axis the Hopf point is refined by solving Re λ(ρ) = 0, and its
+first Lyapunov coefficient l1 decides the criticality: l1 < 0 (supercritical) gives
+small *stable* cycles where the equilibrium is unstable, l1 > 0 (subcritical) small
+*unstable* cycles where it is stable.  The cycles born at the Hopf point are
+continued by shooting (Floquet multipliers give their stability) through any fold.
+
+Beside the rigorous answer the study runs the paper's own protocol at the density of
+its Fig. 7: the 7-s window from the configured initial state, the transient dropped,
+sampled at the paper's interval; and a long run from the same state, to see where the
+motion actually goes.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import xarray as xr
+
+from .. import config as cfg
+from ..engine import NewtonError, continue_equilibrium, newton_equilibrium, oscillation_modes
+from ..engine.batch import integrate_batch
+from ..engine.hopf import HopfError, detect_hopf, eigenvalues_along_branch
+from ..engine.periodic import ShootingError, continue_cycles_from_hopf
+from ..model.compiled import parameter_vector
+from .common import DEG, ClaimSet, attrs, case_parameters, rocket_compiled_system, rocket_system
+
+__all__ = ["hopf_study"]
+
+#: Dense sampling of the Fig. 7 portrait and of the long run [s].
+PORTRAIT_DT, LONG_DT = 0.001, 0.02
+#: Window at the end of the long run over which its amplitude is measured [s].
+LONG_TAIL = 7.0
+#: Cycle continuation in the scaled variables (δ/0.6 rad, T/T_H, ρ/0.1 kg m-3): the
+#: branch is nearly vertical in ρ, so steps are sized for the amplitude.
+CYCLE_STEP, CYCLE_MAX_STEP, CYCLE_STATE_SCALE, CYCLE_PARAMETER_SCALE = 0.3, 2.0, 0.6, 0.1
+
+
+def _density_grid(branch: dict) -> np.ndarray:
+    start, stop, step = branch["start"], branch["stop"], branch["step"]
+    n = int(math.floor(abs(stop - start) / step + 1e-9)) + 1
+    return start + math.copysign(step, stop - start) * np.arange(n)
+
+
+def _half_range(x: np.ndarray) -> float:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return float((np.nanmax(x) - np.nanmin(x)) / 2.0)
+
+
+def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
+    """Run one Hopf-analysis case of the configuration slice."""
+    settings, spec = slice_["study"]["settings"], slice_["study"]["spec"]
+    case = slice_["study"]["case"]
+    log = progress or (lambda _msg: None)
+    p = case_parameters(slice_, spec.get("fixed"))
+    bound = cfg.divergence_bound(slice_)
+    system = rocket_system(bound)
+    rho = _density_grid(settings["branch"])
+
+    x_start, _ = newton_equilibrium(system, p.replace(density=float(rho[0])), np.zeros(4))
+    branch = continue_equilibrium(system, p, "density", rho, x_start)
+    ev = eigenvalues_along_branch(system, branch, p)
+    modes = np.full((rho.size, 2), np.nan + 0j)
+    for k, row in enumerate(ev):
+        up = oscillation_modes(row)[:2]
+        modes[k, :up.size] = up
+    log(f"equilibrium followed over {rho.size} densities; largest Re(lambda) "
+        f"{np.nanmax(ev.real):.4g} 1/s")
+
+    hopfs = detect_hopf(system, p, "density", rho, x_start)
+    hopf = max(hopfs, key=lambda h: h.value) if hopfs else None
+    cycles = None
+    n_cycles = int(spec.get("cycle_steps", settings["cycle_steps"]))
+    if hopf is not None and n_cycles > 0:
+        log(f"Hopf point at rho = {hopf.value:.6f} kg/m3, omega = {hopf.omega:.4f} rad/s, "
+            f"l1 = {hopf.l1:.4g} ({hopf.criticality})")
+        try:
+            cycles = continue_cycles_from_hopf(
+                system, p, hopf, steps=n_cycles, step_size=CYCLE_STEP, max_step=CYCLE_MAX_STEP,
+                parameter_bounds=(float(rho.min()), float(rho.max())),
+                max_amplitude=[bound, bound, np.inf, np.inf], state_scale=CYCLE_STATE_SCALE,
+                parameter_scale=CYCLE_PARAMETER_SCALE)
+            log(f"{len(cycles)} cycles continued ({cycles.stop_reason}: {cycles.stop_message}); "
+                f"{len(cycles.folds)} fold(s)")
+        except (ShootingError, HopfError, NewtonError) as exc:
+            log(f"cycles could not be continued from the Hopf point: {exc}")
+
+    # The paper's protocol and a long run at the density of its Fig. 7.
+    rho_p = float(settings["portrait_density"]["value"])
+    t_win, t_tr = (float(settings[k]["value"]) for k in ("protocol_duration", "protocol_transient"))
+    dt_paper = float(settings["protocol_sample_interval"]["value"])
+    t_long = float(settings["long_duration"]["value"])
+    x0 = cfg.initial_state(slice_)
+    pv = parameter_vector(p.replace(density=rho_p), bound)
+    csys = rocket_compiled_system()
+    window = integrate_batch(csys, pv, x0, t_win, sample_interval=PORTRAIT_DT)
+    strobe = integrate_batch(csys, pv, x0, t_win, sample_interval=dt_paper, transient=t_tr)
+    long = integrate_batch(csys, pv, x0, t_long, sample_interval=LONG_DT)
+    amp_protocol = _half_range(strobe.samples[0, :, 0]) * DEG
+    tail = long.sample_time >= t_long - LONG_TAIL
+    amp_long = math.nan if long.diverged[0] else _half_range(long.samples[0, tail, 0]) * DEG
+    x_eq_p, _ = newton_equilibrium(system, p.replace(density=rho_p), branch.state[0])
+    lam_p = oscillation_modes(np.linalg.eigvals(system.jacobian(x_eq_p, p.replace(density=rho_p))))
+    log(f"rho = {rho_p:g}: half-range of delta1 {amp_protocol:.3f} deg in the paper's window, "
+        f"{amp_long:.3g} deg at the end of {t_long:g} s; Re(lambda) = "
+        f"{', '.join(f'{l.real:.4g}' for l in lam_p)} 1/s")
+
+    ds = _dataset(rho, branch, modes, hopf, cycles, window, long, rho_p, amp_protocol, amp_long,
+                  spec, case, x0)
+    claims = _claims(spec.get("claims", {}), hopf, cycles, rho_p, amp_protocol, amp_long, lam_p,
+                     t_win, t_tr, t_long, long)
+    return xr.merge([ds, claims.to_dataset()], combine_attrs="override") if claims.ids else ds
+
+
+def _cycle_amplitude_at(cycles, rho_p: float) -> tuple[float, str]:
+    """Half-range of δ1 [deg] of the cycle branch at ``rho_p`` (first pass), with stability."""
+    if cycles is None or len(cycles) < 2:
+        return math.nan, ""
+    r, a = cycles.parameter, cycles.amplitude[:, 0] * DEG
+    for k in range(len(r) - 1):
+        if (r[k] - rho_p) * (r[k + 1] - rho_p) <= 0 and r[k] != r[k + 1]:
+            w = (rho_p - r[k]) / (r[k + 1] - r[k])
+            stable = "stable" if cycles.stable[k] and cycles.stable[k + 1] else "unstable"
+            return float(a[k] + w * (a[k + 1] - a[k])), stable
+    return math.nan, ""
+
+
+def _claims(wanted, hopf, cycles, rho_p, amp_protocol, amp_long, lam_p, t_win, t_tr, t_long,
+            long) -> ClaimSet:
+    claims = ClaimSet()
+    if "hopf_point" in wanted:
+        if hopf is None:
+            claims.add(wanted["hopf_point"], math.nan, "kg m-3", passed=False,
+                       note="no complex pair crosses the imaginary axis on the branch")
+        else:
+            claims.add(wanted["hopf_point"], hopf.value, "kg m-3",
+                       note=f"Re(lambda) = 0 solved along the equilibrium branch: omega = "
+                            f"{hopf.omega:.4f} rad/s, dRe(lambda)/drho = {hopf.crossing_speed:.4g}, "
+                            f"first Lyapunov coefficient {hopf.l1:.3g}: {hopf.criticality}")
+    if "lyapunov" in wanted:
+        claims.add(wanted["lyapunov"], hopf.l1 if hopf else math.nan, "1",
+                   passed=None if hopf else False,
+                   note=(f"{hopf.criticality} Hopf bifurcation (l1 = {hopf.l1:.4g} +- "
+                         f"{hopf.l1_error:.2g}, Kuznetsov's normalisation)") if hopf else "no Hopf point")
+    if "cycle_amplitude" in wanted:
+        amp_c, kind = _cycle_amplitude_at(cycles, rho_p)
+        if np.isfinite(amp_c):
+            cyc = (f"the cycle born at the Hopf point has a delta1 half-range of {amp_c:.3g} deg "
+                   f"at rho = {rho_p:g} and is {kind}")
+        elif cycles is not None and len(cycles):
+            k = int(np.argmax(cycles.amplitude[:, 0]))
+            cyc = (f"no cycle of the Hopf branch reaches rho = {rho_p:g}: its cycles "
+                   f"({'stable' if cycles.stable[k] else 'unstable'}) grow to a delta1 half-range "
+                   f"of {cycles.amplitude[k, 0] * DEG:.3g} deg by rho = {cycles.parameter[k]:.5g}")
+        else:
+            cyc = "no cycles were continued"
+        end = (f"diverged at t = {long.t_diverged[0]:.4g} s" if long.diverged[0] else
+               f"half-range over the last {LONG_TAIL:g} s of a {t_long:g}-s run")
+        claims.add(wanted["cycle_amplitude"], amp_long, "deg",
+                   passed=None if np.isfinite(amp_long) else False,
+                   note=f"{end}; Re(lambda) at rho = {rho_p:g}: "
+                        f"{', '.join(f'{l.real:.3g}' for l in lam_p)} 1/s; {cyc}")
+    if "fold" in wanted:
+        folds = cycles.folds if cycles is not None else []
+        f = folds[0] if folds else None
+        claims.add(wanted["fold"], f.parameter if f else math.nan, "kg m-3",
+                   passed=None if f else False,
+                   note=(f"the unstable cycles born at the Hopf point turn back at a fold into "
+                         f"stable cycles of delta1 half-range {f.amplitude[0] * DEG:.3g} deg: "
+                         f"between the Hopf point and the fold a stable equilibrium, an unstable "
+                         f"and a stable cycle coexist") if f else
+                   (f"no fold of cycles within {len(cycles)} continuation steps "
+                    f"({cycles.stop_reason})" if cycles is not None else "no cycles continued"))
+    if "protocol_amplitude" in wanted:
+        claims.add(wanted["protocol_amplitude"], amp_protocol, "deg",
+                   note=f"half-range of delta1 sampled every {t_win / 60:.4g} s between "
+                        f"{t_tr:g} s and {t_win:g} s: a decaying transient, not a cycle")
+    return claims
+
+
+def _dataset(rho, branch, modes, hopf, cycles, window, long, rho_p, amp_protocol, amp_long, spec,
+             case, x0) -> xr.Dataset:
+    n_cyc = len(cycles) if cycles is not None else 0
+    folds = cycles.folds if cycles is not None else []
+    nan = math.nan
+    data = {
+        "equilibrium_delta1": ("density", branch.state[:, 0] * DEG, attrs("equilibrium delta1", "deg")),
+        "equilibrium_delta2": ("density", branch.state[:, 1] * DEG, attrs("equilibrium delta2", "deg")),
+        "eig_real": (("density", "mode"), modes.real,
+                     attrs("real part of the eigenvalue pair (decay rate if < 0)", "s-1")),
+        "eig_imag": (("density", "mode"), modes.imag, attrs("frequency of the eigenvalue pair", "rad s-1")),
+        "hopf_density": ((), hopf.value if hopf else nan, attrs("density at the Hopf point", "kg m-3")),
+        "hopf_frequency": ((), hopf.omega if hopf else nan, attrs("frequency at the Hopf point", "rad s-1")),
+        "first_lyapunov": ((), hopf.l1 if hopf else nan,
+                           attrs("first Lyapunov coefficient (Kuznetsov's normalisation)", "1")),
+        "crossing_speed": ((), hopf.crossing_speed if hopf else nan,
+                           attrs("dRe(lambda)/drho at the Hopf point", "m3 kg-1 s-1")),
+        "cycle_density": ("cycle", cycles.parameter if n_cyc else np.zeros(0),
+                          attrs("density of the periodic orbit", "kg m-3")),
+        "cycle_period": ("cycle", cycles.period if n_cyc else np.zeros(0), attrs("period", "s")),
+        "cycle_amplitude": ("cycle", cycles.amplitude[:, 0] * DEG if n_cyc else np.zeros(0),
+                            attrs("half-range of delta1 on the orbit", "deg")),
+        "cycle_stable": ("cycle", cycles.stable.astype(np.int8) if n_cyc else np.zeros(0, np.int8),
+                         attrs("1 if every non-trivial Floquet multiplier is inside the unit circle", "1")),
+        "cycle_max_multiplier": ("cycle", np.abs(cycles.multipliers).max(axis=1) if n_cyc else np.zeros(0),
+                                 attrs("largest Floquet multiplier modulus", "1")),
+        "fold_density": ("fold", np.array([f.parameter for f in folds]), attrs("density at a fold of cycles", "kg m-3")),
+        "fold_amplitude": ("fold", np.array([f.amplitude[0] * DEG for f in folds]),
+                           attrs("delta1 half-range at a fold of cycles", "deg")),
+        "portrait_delta1": ("portrait_time", window.samples[0, :, 0] * DEG, attrs("delta1", "deg")),
+        "portrait_delta2": ("portrait_time", window.samples[0, :, 1] * DEG, attrs("delta2", "deg")),
+        "portrait_omega_eta": ("portrait_time", window.samples[0, :, 2], attrs("omega_eta", "rad s-1")),
+        "portrait_omega_zeta": ("portrait_time", window.samples[0, :, 3], attrs("omega_zeta", "rad s-1")),
+        "long_delta1": ("long_time", long.samples[0, :, 0] * DEG, attrs("delta1 over the long run", "deg")),
+        "amplitude_protocol": ((), amp_protocol,
+                               attrs("half-range of delta1 in the paper's window, its sampling", "deg")),
+        "amplitude_long": ((), amp_long, attrs("half-range of delta1 at the end of the long run", "deg")),
+    }
+    coords = {
+        "density": ("density", rho, attrs("air density rho", "kg m-3")),
+        "mode": ("mode", [1, 2], {"long_name": "eigenvalue pair (1: larger frequency)"}),
+        "portrait_time": ("portrait_time", window.sample_time, attrs("time in the paper's window", "s")),
+        "long_time": ("long_time", long.sample_time, attrs("time of the long run", "s")),
+    }
+    return xr.Dataset(data, coords=coords, attrs={
+        "feature_point": spec["feature_point"], "case": case,
+        "criticality": hopf.criticality if hopf else "none",
+        "portrait_density": rho_p, "initial_state": str(x0.tolist()),
+        "cycle_stop_reason": cycles.stop_reason if cycles is not None else "not continued",
+        "wy2": cfg.overrides(spec.get("fixed")).get("wy2", 0.0),
+        "wz2": cfg.overrides(spec.get("fixed")).get("wz2", 0.0)})

@@ -1,0 +1,165 @@
+"""Figs. 6, 8–11: phase trajectory projection sequences over one parameter (PAPER.md §4.2).
+
+A case sweeps one model parameter from ``sweep.start`` to ``sweep.stop`` in steps of
+``sweep.step``, with the feature point's other parameters (and the case's ``fixed``
+overrides) held.  Every trajectory starts from the configured initial state with the
+wind present from t = 0; after ``transient`` the projected angle is sampled every
+``sample_interval`` (the paper: every 50th of 3000 points over 7 s).  Where the class
+of the motion (settled / oscillating / diverged) changes, the step is refined by
+bisection down to ``sweep.refine``.  The Poincaré variant records the projected angle
+where it peaks (the section dδ_j/dt = 0 crossed downwards): one point per turn of a
+limit cycle, the shrinking envelope of a decaying motion.
+
+Claims a case may state (``claims`` in the configuration):
+
+* ``onset`` — the largest parameter value at which the projection stops being a point
+  (the boundary settled ↔ oscillating nearest the end of the sweep);
+* ``divergence`` — the boundary between bounded and divergent motion nearest the
+  bounded end of the sweep (the paper's reading of its Figs. 10–11);
+* ``no_divergence`` — a check that no value of the sweep diverges.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import xarray as xr
+
+from .. import config as cfg
+from ..engine.sequences import DIVERGED, OSCILLATING, SETTLED, STATUS_MEANINGS, projection_sequence
+from ..model import FIELD_SPECS
+from ..model.compiled import (parameter_vector, rocket_delta1_rate_compiled,
+                              rocket_delta2_rate_compiled)
+from .common import DEG, ClaimSet, attrs, case_parameters, rocket_compiled_system
+
+__all__ = ["projection_sequence_study", "SYMBOLS", "sweep_values"]
+
+#: How the paper writes each parameter that a case may sweep.
+SYMBOLS = {"density": "ρ", "wy2": "w_y2", "wz2": "w_z2", "wx2": "w_x2", "cm_alpha3": "m_z2",
+           "cm_q3": "m_zz2", "cm_alpha": "m_z0", "cm_q": "m_zz0", "cm_magnus": "m_y",
+           "speed": "v", "spin_rate": "ω_aξ", "cl_alpha": "c_y", "cd": "c_x", "mass": "m"}
+#: Derived in the configuration from other fields, so they cannot be swept alone.
+UNSWEEPABLE = ("length", "diameter")
+#: The Poincaré section of each projected angle: its own rate, crossed downwards.
+SECTIONS = {"delta1": rocket_delta1_rate_compiled, "delta2": rocket_delta2_rate_compiled}
+#: Poincaré crossings kept per trajectory.
+MAX_CROSSINGS = 64
+
+
+def sweep_values(sweep: dict) -> np.ndarray:
+    """The coarse grid start, start + step, …, stop (stop included when on the grid)."""
+    n = int(math.floor((sweep["stop"] - sweep["start"]) / sweep["step"] + 1e-9)) + 1
+    return sweep["start"] + sweep["step"] * np.arange(n)
+
+
+def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
+    """Run one projection-sequence case of the configuration slice."""
+    settings, spec = slice_["study"]["settings"], slice_["study"]["spec"]
+    case = slice_["study"]["case"]
+    sweep, name = spec["sweep"], spec["sweep"]["parameter"]
+    if name in UNSWEEPABLE:
+        raise cfg.ConfigError(f"config key 'studies.projection_sequence.cases.{case}.sweep."
+                              f"parameter' = {name!r}: cannot be swept (damping_length derives "
+                              f"from it); allowed: any other model field")
+    duration = cfg.setting(settings, spec, "duration")
+    transient = cfg.setting(settings, spec, "transient")
+    interval = cfg.setting(settings, spec, "sample_interval")
+    component = spec["component"]
+    scale, unit = DEG, "deg"                     # the schema allows angles only
+    settle = settings["settle_tolerance"]["value"] / DEG
+
+    p = case_parameters(slice_, spec.get("fixed"))
+    pv = parameter_vector(p, cfg.divergence_bound(slice_))
+    x0 = cfg.initial_state(slice_)
+    values = sweep_values(sweep)
+    if progress:
+        progress(f"{values.size} values of {name} in [{values[0]:g}, {values[-1]:g}] "
+                 f"{sweep['unit']}, {duration:g} s each")
+    seq = projection_sequence(
+        rocket_compiled_system(), pv, name, values, x0, component=component, t_end=duration,
+        transient=transient, sample_interval=interval, settle_tolerance=settle,
+        refine_tolerance=sweep["refine"], section=SECTIONS[component],
+        section_direction=-1, max_crossings=MAX_CROSSINGS, progress=progress)
+    if progress:
+        counts = {m: int(np.sum(seq.status == k)) for k, m in enumerate(STATUS_MEANINGS)}
+        progress(f"{seq.values.size} values after {seq.rounds} refinement round(s): {counts}")
+
+    trans = seq.transitions
+    fixed = cfg.overrides(spec.get("fixed"))
+    ds = xr.Dataset(
+        {
+            "projection": (("value", "sample"), seq.projection * scale,
+                           attrs(f"{component} sampled after the transient", unit)),
+            "section": (("value", "crossing"), seq.section * scale,
+                        attrs(f"{component} at its maxima (Poincare section d{component}/dt = 0)",
+                              unit)),
+            "status": ("value", seq.status,
+                       {"long_name": "class of the motion", "units": "1",
+                        "flag_values": np.array([SETTLED, OSCILLATING, DIVERGED], np.int8),
+                        "flag_meanings": " ".join(STATUS_MEANINGS)}),
+            "amplitude": ("value", seq.amplitude * scale,
+                          attrs(f"half-range of {component} after the transient", unit)),
+            "centre": ("value", seq.centre * scale,
+                       attrs(f"mid-range of {component} after the transient", unit)),
+            "t_diverged": ("value", seq.t_diverged, attrs("time of divergence (NaN if bounded)", "s")),
+            "transition_lower": ("transition", np.array([t.lower for t in trans]),
+                                 attrs(f"lower end of a bracket where the class changes", sweep["unit"])),
+            "transition_upper": ("transition", np.array([t.upper for t in trans]),
+                                 attrs(f"upper end of a bracket where the class changes", sweep["unit"])),
+            "transition_from": ("transition", np.array([t.from_status for t in trans], np.int8),
+                                attrs("class below the bracket", "1")),
+            "transition_to": ("transition", np.array([t.to_status for t in trans], np.int8),
+                              attrs("class above the bracket", "1")),
+        },
+        coords={
+            "value": ("value", seq.values,
+                      attrs(f"{FIELD_SPECS[name].long_name}", sweep["unit"])),
+            "sample_time": ("sample", seq.sample_time, attrs("time of the stroboscopic sample", "s")),
+        },
+        attrs={
+            "parameter": name, "parameter_symbol": SYMBOLS.get(name, name),
+            "component": component, "feature_point": spec["feature_point"], "case": case,
+            "figure": spec.get("figure", ""), "panel": spec.get("panel", ""),
+            "wy2": fixed.get("wy2", p.wy2) if name != "wy2" else np.nan,
+            "wz2": fixed.get("wz2", p.wz2) if name != "wz2" else np.nan,
+            "cm_alpha3": p.cm_alpha3 if name != "cm_alpha3" else np.nan,
+            "cm_q3": p.cm_q3 if name != "cm_q3" else np.nan,
+            "density": p.density if name != "density" else np.nan,
+            "duration": duration, "transient": transient, "sample_interval": interval,
+            "settle_tolerance_deg": settings["settle_tolerance"]["value"],
+            "refine_tolerance": sweep["refine"], "refined": int(seq.refined),
+            "refinement_rounds": seq.rounds, "initial_state": str(x0.tolist()),
+            "integrator": "dualspin batch DOP853, rtol 1e-10, atol 1e-12",
+        },
+    )
+    claims = _claims(spec.get("claims", {}), seq, sweep["unit"])
+    return xr.merge([ds, claims.to_dataset()], combine_attrs="override") if claims.ids else ds
+
+
+def _claims(wanted: dict, seq, unit: str) -> ClaimSet:
+    claims = ClaimSet()
+    bracket = "bracket [{:.6g}, {:.6g}] " + unit
+    if "onset" in wanted:
+        hits = seq.transitions_between(SETTLED, OSCILLATING)
+        t = hits[-1] if hits else None
+        claims.add(wanted["onset"], (t.lower + t.upper) / 2 if t else np.nan,
+                   unit, passed=None if t else False, note=(f"largest value where the sampled projection stops being a point: "
+                               + bracket.format(t.lower, t.upper)) if t else
+                   "the projection is never a point in the sweep: its half-range after the "
+                   f"transient falls from {seq.amplitude[0] * DEG:.3g} deg to "
+                   f"{seq.amplitude[-1] * DEG:.3g} deg without a jump")
+    if "divergence" in wanted:
+        bounded_at_start = seq.status[0] != DIVERGED
+        hits = [t for t in seq.transitions if DIVERGED in (t.from_status, t.to_status)]
+        t = (hits[0] if bounded_at_start else hits[-1]) if hits else None
+        claims.add(wanted["divergence"], (t.lower + t.upper) / 2 if t else np.nan, unit,
+                   passed=None if t else False, note=("edge of divergence nearest the bounded end of the sequence: "
+                         + bracket.format(t.lower, t.upper)) if t else
+                   "no divergence within the sweep")
+    if "no_divergence" in wanted:
+        n = int(np.sum(seq.status == DIVERGED))
+        claims.add(wanted["no_divergence"], n, "1", passed=n == 0,
+                   note=f"{n} of {seq.values.size} values diverge; the largest half-range of the "
+                        f"projection is {np.nanmax(seq.amplitude) * DEG:.3g} deg")
+    return claims

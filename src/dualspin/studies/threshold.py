@@ -1,0 +1,146 @@
+"""§4.4: critical values at which the angular motion diverges (Figs. 10–11).
+
+Each case holds one or more *variants* (e.g. the critical m_z2 at w_y2 = 60 m/s and at
+w_z2 = 60 m/s).  For every variant the value of the swept parameter at which the
+trajectory from the configured initial state first crosses the divergence bound is
+bracketed by batched bisection to ``sweep.tolerance``.  The end time starts at
+``end_time`` and doubles until the critical value moves by less than ``convergence``
+(relative); the ladder of brackets is kept, so the sensitivity to the end time can be
+read off.  At the converged end time the search is repeated for all 16 sign
+combinations of the initial state's magnitudes, to show how much the threshold
+depends on the initial state.
+
+Claims: each variant's ``claim`` (the midpoint of its converged bracket) and, with
+``order_claim``, a check that the variant with lateral wind w_z2 loses stability first
+(nearer the bounded end of the sweep) than the one with vertical wind w_y2.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from .. import config as cfg
+from ..engine.thresholds import converged_critical_values, critical_values
+from ..model import FIELD_SPECS
+from ..model.compiled import parameter_vector
+from .common import ClaimSet, attrs, case_parameters, rocket_compiled_system, sign_combinations
+from .sequence import SYMBOLS
+
+__all__ = ["threshold_study"]
+
+
+def _label(variant: dict) -> str:
+    fixed = cfg.overrides(variant.get("fixed"))
+    parts = [f"{SYMBOLS.get(k, k)} = {v:g} {FIELD_SPECS[k].unit}" for k, v in fixed.items()]
+    return ", ".join(parts) or "no override"
+
+
+def _lateral(variant: dict) -> bool:
+    """Whether the variant's wind is lateral (w_z2), swept or fixed."""
+    fixed = cfg.overrides(variant.get("fixed"))
+    return variant["sweep"]["parameter"] == "wz2" or fixed.get("wz2", 0.0) != 0.0
+
+
+def threshold_study(slice_: dict, progress=None) -> xr.Dataset:
+    """Run one threshold case of the configuration slice."""
+    settings, spec = slice_["study"]["settings"], slice_["study"]["spec"]
+    case, variants = slice_["study"]["case"], spec["variants"]
+    system = rocket_compiled_system()
+    bound = cfg.divergence_bound(slice_)
+    x0 = cfg.initial_state(slice_)
+    t0, t_max = settings["end_time"]["value"], settings["max_end_time"]["value"]
+    signs, patterns = sign_combinations(x0)
+
+    n_var = len(variants)
+    crit, lower, upper, used = (np.full(n_var, np.nan) for _ in range(4))
+    ladders, by_sign, directions = [], np.full((n_var, len(patterns)), np.nan), []
+    for i, var in enumerate(variants):
+        sw = var["sweep"]
+        pv = parameter_vector(case_parameters(slice_, var.get("fixed")), bound)
+        log = (lambda msg, c=var["claim"]: progress(f"{c}: {msg}")) if progress else None
+        ladder = converged_critical_values(
+            system, pv, sw["parameter"], sw["lower"], sw["upper"], x0, end_time=t0,
+            max_end_time=t_max, convergence=settings["convergence"], tolerance=sw["tolerance"],
+            progress=log)
+        final = ladder.final
+        ladders.append(ladder)
+        lower[i], upper[i] = final.lower[0], final.upper[0]
+        crit[i] = final.critical[0]
+        used[i] = ladder.end_time_used[0] if ladder.converged[0] else final.t_end
+        directions.append("above" if final.divergent_side[0] > final.bounded_side[0] else "below")
+        spread = critical_values(system, pv, sw["parameter"], sw["lower"], sw["upper"], signs,
+                                 final.t_end, tolerance=sw["tolerance"])
+        by_sign[i] = spread.critical
+        if progress:
+            progress(f"{var['claim']}: {sw['parameter']} in [{lower[i]:.6g}, {upper[i]:.6g}] "
+                     f"{sw['unit']} at t_end = {final.t_end:g} s; over the 16 initial-state "
+                     f"signs {np.nanmin(by_sign[i]):.4g} .. {np.nanmax(by_sign[i]):.4g}")
+
+    n_rungs = max(len(lad.rungs) for lad in ladders)
+    ladder_t = np.full(n_rungs, np.nan)
+    ladder_lo, ladder_hi = np.full((n_var, n_rungs), np.nan), np.full((n_var, n_rungs), np.nan)
+    for i, lad in enumerate(ladders):
+        for r, rung in enumerate(lad.rungs):
+            ladder_t[r] = rung.t_end
+            ladder_lo[i, r], ladder_hi[i, r] = rung.lower[0], rung.upper[0]
+    unit = variants[0]["sweep"]["unit"] if len({v["sweep"]["unit"] for v in variants}) == 1 else ""
+    ds = xr.Dataset(
+        {
+            "critical": ("variant", crit, attrs("critical value (midpoint of the bracket)", unit)),
+            "critical_lower": ("variant", lower, attrs("lower end of the bracket", unit)),
+            "critical_upper": ("variant", upper, attrs("upper end of the bracket", unit)),
+            "end_time": ("variant", used, attrs("end time at which the bracket converged", "s")),
+            "ladder_lower": (("variant", "ladder"), ladder_lo,
+                             attrs("lower end of the bracket at each end time", unit)),
+            "ladder_upper": (("variant", "ladder"), ladder_hi,
+                             attrs("upper end of the bracket at each end time", unit)),
+            "critical_by_sign": (("variant", "sign"), by_sign,
+                                 attrs("critical value for each sign pattern of the initial state",
+                                       unit)),
+        },
+        coords={
+            "variant_label": ("variant", [_label(v) for v in variants],
+                              {"long_name": "fixed parameters of the variant"}),
+            "claim_id": ("variant", [v["claim"] for v in variants], {"long_name": "claim id"}),
+            "swept": ("variant", [v["sweep"]["parameter"] for v in variants],
+                      {"long_name": "swept parameter"}),
+            "swept_units": ("variant", [v["sweep"]["unit"] for v in variants],
+                            {"long_name": "units of the swept parameter"}),
+            "panel": ("variant", [v.get("panel", "") for v in variants], {"long_name": "figure panel"}),
+            "diverges": ("variant", directions,
+                         {"long_name": "side of the bracket on which the motion diverges"}),
+            "ladder_end_time": ("ladder", ladder_t, attrs("end time of the ladder rung", "s")),
+            "sign_pattern": ("sign", patterns,
+                             {"long_name": "signs of (delta1, delta2, omega_eta, omega_zeta) "
+                                           "of the initial state"}),
+        },
+        attrs={"feature_point": spec["feature_point"], "case": case,
+               "figure": spec.get("figure", ""), "initial_state": str(x0.tolist()),
+               "default_sign_pattern": "".join("+" if v >= 0 else "-" for v in x0),
+               "convergence": settings["convergence"],
+               "integrator": "dualspin batch DOP853, rtol 1e-10, atol 1e-12"},
+    )
+    claims = ClaimSet()
+    for i, var in enumerate(variants):
+        conv = ("converged" if np.isfinite(used[i]) and ladders[i].converged[0]
+                else "NOT converged by max_end_time")
+        rungs = ", ".join(f"{r.t_end:g} s: {r.critical[0]:.4g}" for r in ladders[i].rungs)
+        claims.add(var["claim"], crit[i], var["sweep"]["unit"],
+                   passed=None if np.isfinite(crit[i]) else False, note=f"bracket [{lower[i]:.6g}, {upper[i]:.6g}] at t_end = "
+                        f"{ladders[i].final.t_end:g} s ({conv}; by end time: {rungs}); over the 16 "
+                        f"sign patterns of the initial state: {np.nanmin(by_sign[i]):.4g} to "
+                        f"{np.nanmax(by_sign[i]):.4g}")
+    if "order_claim" in spec:
+        lat = [i for i, v in enumerate(variants) if _lateral(v)]
+        ver = [i for i, v in enumerate(variants) if not _lateral(v)]
+        if len(lat) != 1 or len(ver) != 1:
+            raise cfg.ConfigError(f"config key 'studies.threshold.cases.{case}.order_claim': needs "
+                                  f"exactly one variant with lateral wind w_z2 and one without")
+        a, b = lat[0], ver[0]
+        # "First" means nearer the bounded end of the sweep.
+        first = crit[a] < crit[b] if directions[a] == "above" else crit[a] > crit[b]
+        claims.add(spec["order_claim"], crit[a] - crit[b], variants[a]["sweep"]["unit"],
+                   passed=bool(first),
+                   note=f"critical values: {crit[a]:.4g} (lateral) vs {crit[b]:.4g} (vertical)")
+    return xr.merge([ds, claims.to_dataset()], combine_attrs="override")
