@@ -130,9 +130,9 @@ def assert_png_svg(base) -> None:
     assert ET.parse(svg).getroot().tag.endswith("svg")
 
 
-def test_registry_names_the_three_outputs():
-    assert FIGURES == {"fig3": phase_portraits, "fig4": equilibrium_branches,
-                       "table3": table3_comparison}
+def test_registry_names_the_section_4_1_outputs():
+    assert {k: FIGURES[k] for k in ("fig3", "fig4", "table3")} == {
+        "fig3": phase_portraits, "fig4": equilibrium_branches, "table3": table3_comparison}
 
 
 def test_save_writes_both_formats_atomically(tmp_path):

@@ -54,7 +54,8 @@ def test_reproduction_table_and_figures_are_made(tiny_run):
     table = pd.read_csv(tiny_run / "results" / "reproduction.csv")
     row = table.set_index("claim").loc["eig.fp2.wy40.mode1.im"]
     assert row["verdict"] == "reproduced"
-    for name in ("reports/figures/fig3.png", "reports/figures/fig4.svg", "reports/table3.md"):
+    for name in ("reports/figures/fig3.png", "reports/figures/fig4.svg", "reports/table3.md",
+                 "reports/report.html"):
         assert (tiny_run / name).stat().st_size > 0, name
 
 

@@ -5,8 +5,12 @@ writes ``<base>.png`` and ``<base>.svg`` (and, for Table 3, ``<base>.csv`` and
 ``<base>.md``).
 """
 
+from .critical import critical_trajectory
 from .equilibrium import equilibrium_branches
+from .hopf import hopf_analysis, limit_cycle_portrait
 from .phase import phase_portraits
+from .sequences import (damping_moment_sequences, density_sequence, static_moment_sequences,
+                        wind_density_sequences, wind_sequence)
 from .table3 import table3_comparison
 
 #: Figure name -> the function that draws it.
@@ -14,6 +18,17 @@ FIGURES = {
     "fig3": phase_portraits,
     "fig4": equilibrium_branches,
     "table3": table3_comparison,
+    "fig6": density_sequence,
+    "fig7": limit_cycle_portrait,
+    "fig8": wind_density_sequences,
+    "fig9": wind_sequence,
+    "fig10": static_moment_sequences,
+    "fig11": damping_moment_sequences,
+    "fig12": critical_trajectory,
+    "hopf": hopf_analysis,
 }
 
-__all__ = ["FIGURES", "phase_portraits", "equilibrium_branches", "table3_comparison"]
+__all__ = ["FIGURES", "phase_portraits", "equilibrium_branches", "table3_comparison",
+           "density_sequence", "limit_cycle_portrait", "wind_density_sequences",
+           "wind_sequence", "static_moment_sequences", "damping_moment_sequences",
+           "critical_trajectory", "hopf_analysis"]

@@ -1,0 +1,152 @@
+"""Paper Fig. 12: the angular motion near the static-moment threshold (FP2, m_z2 = 22.7,
+w_y2 = 60 m/s).
+
+For each run one row of two panels: (a) the δ1–δ2 path [deg]
+with circles of radius δc (where the total static moment m_z0 + m_z2·δ² changes sign)
+and δm (the oscillation amplitude of the total angle of attack), and (b) the total
+angle of attack δ [deg] against time [s] with horizontal lines at δc and δm.  The
+legend gives both angles beside the paper's.  A trajectory that diverged simply ends
+(its samples are NaN from there on) and has no δm.  Where the Dataset also holds the run
+just below the model's own threshold (``near_delta1``, ``near_delta2``,
+``near_total_aoa``, ``near_delta_c``, ``near_delta_m``, ``near_cm_alpha3``), it is drawn
+as a second row: the motion the paper's Fig. 12 describes, at this model's threshold.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from . import style
+from .labels import fmt, paper_value, unit_text
+
+__all__ = ["critical_trajectory"]
+
+REQUIRED = ("time", "delta1", "delta2", "total_aoa")
+ROW_HEIGHT = 3.3  # [inch]
+DELTA_C_STYLE = {"color": style.OKABE_ITO[1], "linestyle": "--", "lw": 1.0, "zorder": 4}
+DELTA_M_STYLE = {"color": style.OKABE_ITO[3], "linestyle": "-.", "lw": 1.0, "zorder": 4}
+
+
+def _scalar(ds: xr.Dataset, name: str) -> float:
+    if name not in ds.variables:
+        return math.nan
+    try:
+        v = float(np.asarray(ds[name].values).ravel()[0])
+    except (IndexError, TypeError, ValueError):
+        return math.nan
+    return v if math.isfinite(v) else math.nan
+
+
+def _angle_label(symbol: str, value: float, claim: str | None) -> str:
+    """``δc = 25.6° (paper 25.6°)``; the paper's part only when ``claim`` has a value."""
+    paper = paper_value(claim) if claim else math.nan
+    text = f"{symbol} = {fmt(value, 4)}°"
+    return text + (f" (paper {paper:g}°)" if math.isfinite(paper) else "")
+
+
+def _conditions(ds: xr.Dataset, overrides: dict | None = None) -> str:
+    """``FP2, m_z2 = 22.7 rad⁻³, w_y2 = 60 m/s``: the non-zero fixed parameters."""
+    values = {**ds.attrs, **(overrides or {})}
+    parts = [str(ds.attrs.get("feature_point", "")).strip()]
+    for key, symbol, units in (("cm_alpha3", r"$m_{z2}$", "rad-3"), ("cm_q3", r"$m_{zz2}$", "rad-2"),
+                               ("wy2", r"$w_{y2}$", "m s-1"), ("wz2", r"$w_{z2}$", "m s-1")):
+        try:
+            value = float(values[key])
+        except (KeyError, TypeError, ValueError):
+            continue
+        if math.isfinite(value) and value != 0.0:
+            parts.append(f"{symbol} = {value:.4g} {unit_text(units)}")
+    return ", ".join(p for p in parts if p)
+
+
+@dataclass
+class _Run:
+    """One trajectory of the figure with its two reference angles [deg]."""
+
+    title: str
+    delta1: np.ndarray
+    delta2: np.ndarray
+    total: np.ndarray
+    delta_c: float
+    delta_m: float
+    paper_claims: tuple[str | None, str | None]
+
+
+def _runs(ds: xr.Dataset) -> list[_Run]:
+    """The configured run and, if the Dataset has it (``near_*``), the run just below the
+    model's own threshold."""
+    runs = [_Run(_conditions(ds), ds["delta1"].values.astype(float),
+                 ds["delta2"].values.astype(float), ds["total_aoa"].values.astype(float),
+                 _scalar(ds, "delta_c"), _scalar(ds, "delta_m"), ("delta_c", "delta_m"))]
+    if all(f"near_{n}" in ds.variables for n in ("delta1", "delta2", "total_aoa")):
+        near = _scalar(ds, "near_cm_alpha3")
+        title = _conditions(ds, {"cm_alpha3": near} if math.isfinite(near) else None)
+        runs.append(_Run(f"{title}\n(just below this model's threshold)",
+                         ds["near_delta1"].values.astype(float),
+                         ds["near_delta2"].values.astype(float),
+                         ds["near_total_aoa"].values.astype(float),
+                         _scalar(ds, "near_delta_c"), _scalar(ds, "near_delta_m"), (None, None)))
+    return runs
+
+
+def _draw_row(ax_phase, ax_time, t: np.ndarray, run: _Run) -> None:
+    """Phase portrait with δc, δm circles and total angle of attack with δc, δm levels."""
+    d1, d2 = run.delta1, run.delta2
+    colour = style.OKABE_ITO[0]
+    label_c = _angle_label(r"$\delta_c$", run.delta_c, run.paper_claims[0])
+    label_m = _angle_label(r"$\delta_m$", run.delta_m, run.paper_claims[1])
+
+    ax_phase.plot(d1, d2, color=colour, lw=0.6, label="trajectory")
+    ok = np.flatnonzero(np.isfinite(d1) & np.isfinite(d2))
+    if ok.size:
+        ax_phase.plot(d1[ok[0]], d2[ok[0]], marker="o", ms=3.5, color="black",
+                      linestyle="none", zorder=5, label="initial state")
+        if ok[-1] < d1.size - 1:
+            ax_phase.plot(d1[ok[-1]], d2[ok[-1]], marker="x", ms=5, color="black",
+                          linestyle="none", zorder=5, label="last point before divergence")
+    theta = np.linspace(0.0, 2 * np.pi, 361)
+    for radius, line, label in ((run.delta_c, DELTA_C_STYLE, label_c),
+                                (run.delta_m, DELTA_M_STYLE, label_m)):
+        if math.isfinite(radius):
+            ax_phase.plot(radius * np.cos(theta), radius * np.sin(theta), label=label, **line)
+    ax_phase.set_aspect("equal", adjustable="datalim")
+    ax_phase.set_xlabel(r"pitch angle of attack $\delta_1$ [deg]")
+    ax_phase.set_ylabel(r"yaw angle of attack $\delta_2$ [deg]")
+    ax_phase.set_title(run.title)
+    ax_phase.legend(loc="upper center", bbox_to_anchor=(0.5, -0.17), ncols=2)
+
+    ax_time.plot(t, run.total, color=colour, lw=0.6, label="total angle of attack")
+    for value, line, label in ((run.delta_c, DELTA_C_STYLE, label_c),
+                               (run.delta_m, DELTA_M_STYLE, label_m)):
+        if math.isfinite(value):
+            ax_time.axhline(value, label=label, **line)
+    ax_time.set_xlabel("time [s]")
+    ax_time.set_ylabel(r"total angle of attack $\delta$ [deg]")
+    ax_time.legend(loc="upper center", bbox_to_anchor=(0.5, -0.17), ncols=2)
+
+
+def critical_trajectory(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:
+    """Fig. 12: phase portrait and total angle of attack with δc and δm, one row per run
+    (the configured one, then the one just below the model's threshold if present).
+
+    Writes ``out_base.png`` and ``out_base.svg``.
+    """
+    who = "critical_trajectory"
+    if not datasets:
+        raise ValueError(f"{who}: no datasets given (need at least one)")
+    for k, ds in enumerate(datasets):
+        style.require_variables(ds, REQUIRED, who, f"dataset {k}")
+    rows = [(ds["time"].values.astype(float), run) for ds in datasets for run in _runs(ds)]
+    with style.styled():
+        fig = style.new_figure(style.PAGE_WIDTH, ROW_HEIGHT * len(rows))
+        axes = fig.subplots(len(rows), 2, squeeze=False)
+        for k, (pair, (t, run)) in enumerate(zip(axes, rows)):
+            _draw_row(pair[0], pair[1], t, run)
+            style.panel_label(pair[0], 2 * k)
+            style.panel_label(pair[1], 2 * k + 1)
+        style.save(fig, out_base)

@@ -1,0 +1,20 @@
+# The self-contained HTML reproduction report: the table, every figure made, the study
+# outputs' provenance and the configuration (passed whole, as JSON, so that the merged
+# configuration of --configfile runs is the one reported).
+
+
+rule html_report:
+    input:
+        table="results/reproduction.csv",
+        figures=report_figures(),
+        datasets=all_study_outputs(),
+    output:
+        "reports/report.html",
+    params:
+        config=lambda wildcards: json.dumps(config, sort_keys=True),
+        code=CODE_VERSION,
+    log:
+        "results/logs/report.log",
+    shell:
+        "dualspin report --out {output} --table {input.table} --figures {input.figures} "
+        "--datasets {input.datasets} --config-json {params.config:q} 2> {log}"
