@@ -10,37 +10,12 @@ import pytest
 from dualspin.engine import (HopfPoint, System, continue_equilibrium, detect_hopf,
                              eigenvalues_along_branch, first_lyapunov_coefficient, refine_hopf,
                              track_eigenvalues)
-from dualspin.model.classic import (brusselator_hopf_b, brusselator_jacobian, brusselator_rhs,
-                                    lorenz_hopf_r, lorenz_jacobian, lorenz_rhs)
+from dualspin.model.classic import brusselator_hopf_b, brusselator_jacobian, lorenz_hopf_r
+from systems import BAUTIN, BRUSSELATOR, LORENZ, replace_parameter
 
 
-def _replace(p, name, value):
-    return {**p, name: value}
-
-
-LORENZ = System(lorenz_rhs, lorenz_jacobian, _replace, ("x", "y", "z"))
-BRUSSELATOR = System(brusselator_rhs, brusselator_jacobian, _replace, ("x", "y"))
-
-
-def _bautin_rhs(x, p):
-    x = np.asarray(x, dtype=float)
-    X, Y = x[..., 0], x[..., 1]
-    s = X * X + Y * Y
-    g = p["mu"] + s - s * s
-    return np.stack([g * X - Y, g * Y + X], axis=-1)
-
-
-def _bautin_jac(x, p):
-    X, Y = x
-    s = X * X + Y * Y
-    g = p["mu"] + s - s * s
-    k = 2.0 * (1.0 - 2.0 * s)  # ∂g/∂x = k X, ∂g/∂y = k Y
-    return np.array([[g + k * X * X, -1.0 + k * X * Y], [1.0 + k * X * Y, g + k * Y * Y]])
-
-
-BAUTIN = System(_bautin_rhs, _bautin_jac, _replace, ("x", "y"))
 # A stable node: no complex pair at all.
-NODE = System(lambda x, p: -np.asarray(x, float), lambda x, p: -np.eye(2), _replace,
+NODE = System(lambda x, p: -np.asarray(x, float), lambda x, p: -np.eye(2), replace_parameter,
               ("x", "y"))
 
 
@@ -71,7 +46,7 @@ def _two_pairs_jac(x, p):
     return J
 
 
-TWO_PAIRS = System(_two_pairs_rhs, _two_pairs_jac, _replace, ("x1", "y1", "x2", "y2"))
+TWO_PAIRS = System(_two_pairs_rhs, _two_pairs_jac, replace_parameter, ("x1", "y1", "x2", "y2"))
 
 
 def test_lorenz_hopf_point_frequency_and_subcriticality():

@@ -7,41 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from dualspin.engine import (ShootingError, System, continue_cycles_from_hopf, detect_hopf,
-                             monodromy, refine_hopf, shoot_periodic_orbit)
-from dualspin.model.classic import (brusselator_jacobian, brusselator_rhs, lorenz_hopf_r,
-                                    lorenz_jacobian, lorenz_rhs)
+from dualspin.engine import (ShootingError, continue_cycles_from_hopf, detect_hopf, monodromy,
+                             refine_hopf, shoot_periodic_orbit)
+from dualspin.model.classic import lorenz_hopf_r
+from systems import BAUTIN, BRUSSELATOR, LORENZ
 
 
-def _replace(p, name, value):
-    return {**p, name: value}
-
-
-LORENZ = System(lorenz_rhs, lorenz_jacobian, _replace, ("x", "y", "z"))
-BRUSSELATOR = System(brusselator_rhs, brusselator_jacobian, _replace, ("x", "y"))
-
-
-# Bautin-type normal form r' = μr + r³ − r⁵, θ' = 1, in Cartesian coordinates.  Cycles
-# r² = s± = (1 ± sqrt(1 + 4μ))/2 (s− for −1/4 < μ < 0, s+ for μ > −1/4), all of period 2π;
-# subcritical Hopf at μ = 0; fold of cycles at μ = −1/4, r² = 1/2.  The non-trivial
-# multiplier of the cycle r² = s is exp(2π ∂r'/∂r) = exp(2π·2s(1 − 2s)).
-def _bautin_rhs(x, p):
-    x = np.asarray(x, dtype=float)
-    X, Y = x[..., 0], x[..., 1]
-    s = X * X + Y * Y
-    g = p["mu"] + s - s * s
-    return np.stack([g * X - Y, g * Y + X], axis=-1)
-
-
-def _bautin_jac(x, p):
-    X, Y = x
-    s = X * X + Y * Y
-    g = p["mu"] + s - s * s
-    k = 2.0 * (1.0 - 2.0 * s)  # ∂g/∂x = k X, ∂g/∂y = k Y
-    return np.array([[g + k * X * X, -1.0 + k * X * Y], [1.0 + k * X * Y, g + k * Y * Y]])
-
-
-BAUTIN = System(_bautin_rhs, _bautin_jac, _replace, ("x", "y"))
 
 
 def _brusselator_divergence(x, p):

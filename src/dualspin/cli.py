@@ -19,7 +19,6 @@ import json
 import logging
 import sys
 import time
-from pathlib import Path
 
 from . import __version__
 from . import config as cfg

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from ..io import scalar_value
 from . import style
 from .labels import fmt, paper_value, unit_text
 
@@ -30,16 +31,6 @@ REQUIRED = ("time", "delta1", "delta2", "total_aoa")
 ROW_HEIGHT = 3.3  # [inch]
 DELTA_C_STYLE = {"color": style.OKABE_ITO[1], "linestyle": "--", "lw": 1.0, "zorder": 4}
 DELTA_M_STYLE = {"color": style.OKABE_ITO[3], "linestyle": "-.", "lw": 1.0, "zorder": 4}
-
-
-def _scalar(ds: xr.Dataset, name: str) -> float:
-    if name not in ds.variables:
-        return math.nan
-    try:
-        v = float(np.asarray(ds[name].values).ravel()[0])
-    except (IndexError, TypeError, ValueError):
-        return math.nan
-    return v if math.isfinite(v) else math.nan
 
 
 def _angle_label(symbol: str, value: float, claim: str | None) -> str:
@@ -82,15 +73,15 @@ def _runs(ds: xr.Dataset) -> list[_Run]:
     model's own threshold."""
     runs = [_Run(_conditions(ds), ds["delta1"].values.astype(float),
                  ds["delta2"].values.astype(float), ds["total_aoa"].values.astype(float),
-                 _scalar(ds, "delta_c"), _scalar(ds, "delta_m"), ("delta_c", "delta_m"))]
+                 scalar_value(ds, "delta_c"), scalar_value(ds, "delta_m"), ("delta_c", "delta_m"))]
     if all(f"near_{n}" in ds.variables for n in ("delta1", "delta2", "total_aoa")):
-        near = _scalar(ds, "near_cm_alpha3")
+        near = scalar_value(ds, "near_cm_alpha3")
         title = _conditions(ds, {"cm_alpha3": near} if math.isfinite(near) else None)
         runs.append(_Run(f"{title}\n(just below this model's threshold)",
                          ds["near_delta1"].values.astype(float),
                          ds["near_delta2"].values.astype(float),
                          ds["near_total_aoa"].values.astype(float),
-                         _scalar(ds, "near_delta_c"), _scalar(ds, "near_delta_m"), (None, None)))
+                         scalar_value(ds, "near_delta_c"), scalar_value(ds, "near_delta_m"), (None, None)))
     return runs
 
 

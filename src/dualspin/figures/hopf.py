@@ -25,6 +25,7 @@ import numpy as np
 import xarray as xr
 from matplotlib.lines import Line2D
 
+from ..io import scalar_value
 from . import style
 from .labels import case_wind, fmt, paper_value
 from .phase import wind_label
@@ -40,17 +41,6 @@ MODE_STYLES = {1: "-", 2: "--"}
 PORTRAIT_HEIGHT = 2.9       # [inch], top row
 LONG_RUN_HEIGHT = 2.2       # [inch], bottom row
 ANALYSIS_SIZE = (style.PAGE_WIDTH, 3.6)
-
-
-def _scalar(ds: xr.Dataset, name: str) -> float:
-    """A scalar variable as float; NaN if absent or not a finite number."""
-    if name not in ds.variables:
-        return math.nan
-    try:
-        v = float(np.asarray(ds[name].values).ravel()[0])
-    except (IndexError, TypeError, ValueError):
-        return math.nan
-    return v if math.isfinite(v) else math.nan
 
 
 def case_label(ds: xr.Dataset) -> str:
@@ -75,8 +65,8 @@ def _portrait_dataset(datasets: list[xr.Dataset], who: str) -> xr.Dataset:
 
 def _amplitude_handles(ds: xr.Dataset) -> list[Line2D]:
     """Legend rows (no line) giving the half-range of δ1 by each protocol and the paper's."""
-    rows = [("7-s window after the transient", _scalar(ds, "amplitude_protocol")),
-            ("end of the long run", _scalar(ds, "amplitude_long")),
+    rows = [("7-s window after the transient", scalar_value(ds, "amplitude_protocol")),
+            ("end of the long run", scalar_value(ds, "amplitude_long")),
             ("paper (Fig. 7)", paper_value(PAPER_AMPLITUDE_CLAIM))]
     return [Line2D([], [], linestyle="none", label=f"{what}: {fmt(v, 3)}°")
             for what, v in rows if math.isfinite(v)]
@@ -186,7 +176,7 @@ def _draw_eigenvalues(ax, ds: xr.Dataset, colour: str) -> None:
     for mode in _modes(ds):
         ax.plot(rho, _real_part(ds, mode), color=colour, lw=1.0,
                 linestyle=MODE_STYLES.get(mode, "-."))
-    hopf = _scalar(ds, "hopf_density")
+    hopf = scalar_value(ds, "hopf_density")
     if math.isfinite(hopf):
         ax.plot(hopf, 0.0, marker="o", ms=5, mfc=colour, mec="black", mew=0.6,
                 linestyle="none", zorder=5)
@@ -212,7 +202,7 @@ def _draw_branches(ax, ds: xr.Dataset, colour: str) -> None:
                 marker="s", ms=4.5, mfc="white", mec=colour, mew=1.0, linestyle="none", zorder=5)
     portrait = ds.attrs.get("portrait_density")
     for name, marker in (("amplitude_protocol", "^"), ("amplitude_long", "v")):
-        value = _scalar(ds, name)
+        value = scalar_value(ds, name)
         if math.isfinite(value) and portrait is not None:
             ax.plot(float(portrait), value, marker=marker, ms=5, color=colour, mec="black",
                     mew=0.5, linestyle="none", zorder=6)
@@ -220,11 +210,11 @@ def _draw_branches(ax, ds: xr.Dataset, colour: str) -> None:
 
 def _case_summary(ds: xr.Dataset) -> str:
     """``wind: Hopf point ρ = .. kg/m³, l1 = .. (criticality)`` or ``wind: no Hopf point``."""
-    rho = _scalar(ds, "hopf_density")
+    rho = scalar_value(ds, "hopf_density")
     if not math.isfinite(rho):
         return f"{case_label(ds)}: no Hopf point"
     text = f"{case_label(ds)}: Hopf point ρ = {fmt(rho, 3)} kg/m³"
-    l1 = _scalar(ds, "first_lyapunov")
+    l1 = scalar_value(ds, "first_lyapunov")
     if math.isfinite(l1):
         text += f", $l_1$ = {fmt(l1, 2)}"
     kind = str(ds.attrs.get("criticality", "")).strip()

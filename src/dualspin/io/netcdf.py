@@ -19,7 +19,7 @@ import xarray as xr
 
 from .provenance import provenance_attrs
 
-__all__ = ["write_dataset", "read_dataset", "atomic_path"]
+__all__ = ["write_dataset", "read_dataset", "atomic_path", "scalar_value"]
 
 
 @contextlib.contextmanager
@@ -85,3 +85,14 @@ def read_dataset(path: str | os.PathLike) -> xr.Dataset:
     """Open a dualspin NetCDF file fully into memory (the file is closed afterwards)."""
     with xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()
+
+
+def scalar_value(ds: xr.Dataset, name: str) -> float:
+    """A scalar variable of ``ds`` as a float; NaN when absent or not a finite number."""
+    if name not in ds.variables:
+        return float("nan")
+    try:
+        v = float(np.asarray(ds[name].values).ravel()[0])
+    except (IndexError, TypeError, ValueError):
+        return float("nan")
+    return v if np.isfinite(v) else float("nan")

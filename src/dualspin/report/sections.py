@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..io import scalar_value
 from .. import config as cfg
 from ..figures.labels import FIELD_SYMBOLS, case_wind, symbol_tex, unit_text
 from ..io.provenance import DOI, REFERENCE, git_commit, package_versions
@@ -50,16 +51,6 @@ def _unit(units: str) -> str:
 def _with_unit(value: str, units: str) -> str:
     unit = _unit(units)
     return f"{value} {unit}" if unit and value != "—" else value
-
-
-def _scalar(ds: xr.Dataset, name: str) -> float:
-    if name not in ds.variables:
-        return math.nan
-    try:
-        v = float(np.asarray(ds[name].values).ravel()[0])
-    except (IndexError, TypeError, ValueError):
-        return math.nan
-    return v if math.isfinite(v) else math.nan
 
 
 def _section(index: int, parts: list[str]) -> str:
@@ -265,17 +256,17 @@ def _threshold_findings(entry: DatasetEntry) -> list[str]:
 
 def _critical_findings(entry: DatasetEntry) -> str:
     ds = entry.ds
-    dc, dm = _scalar(ds, "delta_c"), _scalar(ds, "delta_m")
+    dc, dm = scalar_value(ds, "delta_c"), scalar_value(ds, "delta_m")
     text = f"{entry.case}: δc = {_deg(dc)}, δm = {_deg(dm)}"
     if math.isfinite(dc) and math.isfinite(dm) and dc:
         text += f" (δm/δc = {dm / dc:.3f})"
-    t_div = _scalar(ds, "t_diverged")
+    t_div = scalar_value(ds, "t_diverged")
     if math.isfinite(t_div):
         text += f"; the run diverged at t = {num(t_div, 3)} s"
-    near_c, near_m = _scalar(ds, "near_delta_c"), _scalar(ds, "near_delta_m")
+    near_c, near_m = scalar_value(ds, "near_delta_c"), scalar_value(ds, "near_delta_m")
     if math.isfinite(near_c) or math.isfinite(near_m):
         text += (f"; just below this model's own threshold (m_z2 = "
-                 f"{num(_scalar(ds, 'near_cm_alpha3'), 5)}): δc = {_deg(near_c)}, "
+                 f"{num(scalar_value(ds, 'near_cm_alpha3'), 5)}): δc = {_deg(near_c)}, "
                  f"δm = {_deg(near_m)}")
     return text + "."
 
@@ -363,8 +354,8 @@ def _hopf_sentences(entry: DatasetEntry) -> list[str]:
     """Plain sentences on one hopf case: the crossing, its kind, the orbits, the long run."""
     ds = entry.ds
     label = _case_label(entry)
-    rho, omega = _scalar(ds, "hopf_density"), _scalar(ds, "hopf_frequency")
-    l1 = _scalar(ds, "first_lyapunov")
+    rho, omega = scalar_value(ds, "hopf_density"), scalar_value(ds, "hopf_frequency")
+    l1 = scalar_value(ds, "first_lyapunov")
     kind = str(ds.attrs.get("criticality", "")).strip()
     out = []
     if math.isfinite(rho):
@@ -394,7 +385,7 @@ def _hopf_sentences(entry: DatasetEntry) -> list[str]:
             text += f", {stable} of them stable"
         text += f"; {folds} fold{'s' if folds != 1 else ''}."
         out.append(text)
-    protocol, long = _scalar(ds, "amplitude_protocol"), _scalar(ds, "amplitude_long")
+    protocol, long = scalar_value(ds, "amplitude_protocol"), scalar_value(ds, "amplitude_long")
     if math.isfinite(protocol) or math.isfinite(long):
         portrait = ds.attrs.get("portrait_density", "")
         end = float(np.nanmax(ds["long_time"].values)) if "long_time" in ds.variables \
@@ -422,11 +413,11 @@ def _hopf_table(entries: list[DatasetEntry]) -> str:
         n = ds["cycle_amplitude"].size if "cycle_amplitude" in ds.variables else 0
         stable = int((np.asarray(ds["cycle_stable"].values) == 1).sum()) \
             if "cycle_stable" in ds.variables else 0
-        rows.append([esc(_case_label(entry)), num(_scalar(ds, "hopf_density"), 4),
-                     num(_scalar(ds, "hopf_frequency"), 4), num(_scalar(ds, "first_lyapunov"), 3),
+        rows.append([esc(_case_label(entry)), num(scalar_value(ds, "hopf_density"), 4),
+                     num(scalar_value(ds, "hopf_frequency"), 4), num(scalar_value(ds, "first_lyapunov"), 3),
                      esc(ds.attrs.get("criticality", "") or "—"), f"{n} ({stable})",
-                     str(ds.sizes.get("fold", 0)), num(_scalar(ds, "amplitude_protocol"), 3),
-                     num(_scalar(ds, "amplitude_long"), 3)])
+                     str(ds.sizes.get("fold", 0)), num(scalar_value(ds, "amplitude_protocol"), 3),
+                     num(scalar_value(ds, "amplitude_long"), 3)])
     return table(header, rows, numeric=(1, 2, 3, 5, 6, 7, 8))
 
 

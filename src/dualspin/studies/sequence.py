@@ -104,9 +104,9 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
                        attrs(f"mid-range of {component} after the transient", unit)),
             "t_diverged": ("value", seq.t_diverged, attrs("time of divergence (NaN if bounded)", "s")),
             "transition_lower": ("transition", np.array([t.lower for t in trans]),
-                                 attrs(f"lower end of a bracket where the class changes", sweep["unit"])),
+                                 attrs("lower end of a bracket where the class changes", sweep["unit"])),
             "transition_upper": ("transition", np.array([t.upper for t in trans]),
-                                 attrs(f"upper end of a bracket where the class changes", sweep["unit"])),
+                                 attrs("upper end of a bracket where the class changes", sweep["unit"])),
             "transition_from": ("transition", np.array([t.from_status for t in trans], np.int8),
                                 attrs("class below the bracket", "1")),
             "transition_to": ("transition", np.array([t.to_status for t in trans], np.int8),
@@ -144,7 +144,7 @@ def _claims(wanted: dict, seq, unit: str) -> ClaimSet:
         hits = seq.transitions_between(SETTLED, OSCILLATING)
         t = hits[-1] if hits else None
         claims.add(wanted["onset"], (t.lower + t.upper) / 2 if t else np.nan,
-                   unit, passed=None if t else False, note=(f"largest value where the sampled projection stops being a point: "
+                   unit, passed=None if t else False, note=("largest value where the sampled projection stops being a point: "
                                + bracket.format(t.lower, t.upper)) if t else
                    "the projection is never a point in the sweep: its half-range after the "
                    f"transient falls from {seq.amplitude[0] * DEG:.3g} deg to "
