@@ -40,8 +40,9 @@ def tiny_run(tmp_path_factory):
 
 def test_every_job_writes_its_netcdf_with_provenance(tiny_run):
     files = sorted((tiny_run / "results").glob("*/*.nc"))
-    assert [f.parent.name for f in files] == ["calibration", "eigenvalues", "equilibrium_branch",
-                                              "phase_trajectories"]
+    assert [f.parent.name for f in files] == ["calibration", "critical_trajectory", "eigenvalues",
+                                              "equilibrium_branch", "hopf", "phase_trajectories",
+                                              "projection_sequence", "threshold"]
     for f in files:
         ds = read_dataset(f)
         assert len(ds.attrs["config_sha256"]) == 64
@@ -55,7 +56,8 @@ def test_reproduction_table_and_figures_are_made(tiny_run):
     row = table.set_index("claim").loc["eig.fp2.wy40.mode1.im"]
     assert row["verdict"] == "reproduced"
     for name in ("reports/figures/fig3.png", "reports/figures/fig4.svg", "reports/table3.md",
-                 "reports/report.html"):
+                 "reports/figures/fig7.png", "reports/figures/fig10.png",
+                 "reports/figures/fig12.svg", "reports/figures/hopf.png", "reports/report.html"):
         assert (tiny_run / name).stat().st_size > 0, name
 
 

@@ -38,3 +38,37 @@ studies:
   calibration:
     cases:
       tiny: {fit: [mass], exclude: [], rounding: 0.005, perturbations: 5, seed: 1}
+  projection_sequence:
+    duration: {value: 1.0, unit: s}
+    transient: {value: 0.5, unit: s}
+    sample_interval: {value: 0.05, unit: s}
+    settle_tolerance: {value: 0.01, unit: deg}
+    cases:
+      tiny_mz2: {feature_point: FP2, figure: fig10, panel: a, component: delta1,
+                 fixed: {wy2: {value: 60.0, unit: m s-1}}, claims: {divergence: thr.mz2.wy60.sequence},
+                 sweep: {parameter: cm_alpha3, start: 10.0, stop: 40.0, step: 10.0, refine: 2.0, unit: rad-3}}
+  threshold:
+    end_time: {value: 1.0, unit: s}
+    max_end_time: {value: 2.0, unit: s}
+    convergence: 0.01
+    cases:
+      tiny_mz2:
+        feature_point: FP2
+        figure: fig10
+        variants:
+          - {claim: thr.mz2.wy60, panel: a, fixed: {wy2: {value: 60.0, unit: m s-1}},
+             sweep: {parameter: cm_alpha3, lower: 0.0, upper: 80.0, tolerance: 0.5, unit: rad-3}}
+  hopf:
+    branch: {start: 0.4, stop: 0.05, step: 0.05, unit: kg m-3}
+    portrait_density: {value: 0.2, unit: kg m-3}
+    protocol_duration: {value: 1.0, unit: s}
+    protocol_transient: {value: 0.5, unit: s}
+    protocol_sample_interval: {value: 0.05, unit: s}
+    long_duration: {value: 2.0, unit: s}
+    cycle_steps: 2
+    cases:
+      tiny: {feature_point: FP2, claims: {hopf_point: hopf.rho}}
+  critical_trajectory:
+    cases:
+      tiny: {feature_point: FP2, figure: fig12, fixed: {cm_alpha3: {value: 22.7, unit: rad-3}, wy2: {value: 60.0, unit: m s-1}},
+             duration: {value: 1.0, unit: s}, sample_interval: {value: 0.01, unit: s}}

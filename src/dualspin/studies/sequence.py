@@ -86,7 +86,6 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
         progress(f"{seq.values.size} values after {seq.rounds} refinement round(s): {counts}")
 
     trans = seq.transitions
-    fixed = cfg.overrides(spec.get("fixed"))
     ds = xr.Dataset(
         {
             "projection": (("value", "sample"), seq.projection * scale,
@@ -121,8 +120,8 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
             "parameter": name, "parameter_symbol": SYMBOLS.get(name, name),
             "component": component, "feature_point": spec["feature_point"], "case": case,
             "figure": spec.get("figure", ""), "panel": spec.get("panel", ""),
-            "wy2": fixed.get("wy2", p.wy2) if name != "wy2" else np.nan,
-            "wz2": fixed.get("wz2", p.wz2) if name != "wz2" else np.nan,
+            "wy2": p.wy2 if name != "wy2" else np.nan,
+            "wz2": p.wz2 if name != "wz2" else np.nan,
             "cm_alpha3": p.cm_alpha3 if name != "cm_alpha3" else np.nan,
             "cm_q3": p.cm_q3 if name != "cm_q3" else np.nan,
             "density": p.density if name != "density" else np.nan,
