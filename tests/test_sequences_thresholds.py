@@ -132,3 +132,18 @@ def test_poincare_section_points_lie_on_the_cycle():
                               section_direction=1, max_crossings=8)
     pts = seq.section[np.isfinite(seq.section)].reshape(2, -1)
     assert np.allclose(pts, np.sqrt([[0.09], [0.16]]), rtol=1e-4)
+
+
+def test_a_tolerance_below_floating_point_spacing_still_ends():
+    res = critical_values(GROWTH, np.array([0.0, 10.0]), "mu", 0.0, 5.0, np.array([1.0]), 1.0,
+                          tolerance=1e-17)
+    assert res.bracketed[0] and np.nextafter(res.lower[0], np.inf) >= res.upper[0]
+    # What is left is the integration error of a trajectory at rtol 1e-10.
+    assert res.critical[0] == pytest.approx(math.log(10.0), abs=1e-9)
+
+
+def test_points_per_round_must_be_positive():
+    with pytest.raises(ValueError, match="points_per_round"):
+        projection_sequence(GROWTH, np.array([0.0, 10.0]), "mu", [0.0, 1.0], np.array([1.0]),
+                            component=0, t_end=1.0, transient=0.0, sample_interval=0.5,
+                            settle_tolerance=1e-3, refine_tolerance=1e-3, points_per_round=0)

@@ -229,8 +229,9 @@ def refine_hopf(system: System, p: Any, name: str, bracket, x0, *,
     a, b = (float(v) for v in bracket)
     if not (np.isfinite(a) and np.isfinite(b) and a != b):
         raise ValueError(f"bracket = {bracket!r}: must be two distinct finite values of {name!r}")
-    if not 4 * np.finfo(float).eps <= rtol < 1:
-        raise ValueError(f"rtol = {rtol!r}: must be in [{4 * np.finfo(float).eps:.1e}, 1)")
+    # brentq is given rtol/10 and itself needs at least 4 eps.
+    if not 40 * np.finfo(float).eps <= rtol < 1:
+        raise ValueError(f"rtol = {rtol!r}: must be in [{40 * np.finfo(float).eps:.1e}, 1)")
     if int(samples) < 2:
         raise ValueError(f"samples = {samples!r}: must be an integer >= 2")
     grid = np.linspace(a, b, int(samples))

@@ -10,8 +10,8 @@ Each value is put in one of three classes:
 * ``SETTLED`` — the sampled projection spans at most ``2·settle_tolerance``: the
   motion has come to a point (an equilibrium) within the window;
 * ``OSCILLATING`` — it is bounded but spans more: its amplitude is half the range;
-* ``DIVERGED`` — the integrator's divergence stop fired before ``t_end`` (its time
-  is kept).
+* ``DIVERGED`` — the integrator's divergence stop fired before ``t_end``, or it could
+  not continue (step underflow, ``max_steps``); the time is kept.
 
 Wherever two neighbouring values fall in different classes, points are inserted
 between them (``points_per_round`` at a time, so that one batched call serves every
@@ -124,6 +124,8 @@ def projection_sequence(system: CompiledSystem, params, parameter: str, values, 
         raise ValueError("values must hold at least two distinct finite numbers")
     if refine_tolerance is not None and not refine_tolerance > 0:
         raise ValueError(f"refine_tolerance = {refine_tolerance!r}: must be > 0")
+    if not (isinstance(points_per_round, int) and points_per_round >= 1):
+        raise ValueError(f"points_per_round = {points_per_round!r}: must be an integer >= 1")
     if not settle_tolerance > 0:
         raise ValueError(f"settle_tolerance = {settle_tolerance!r}: must be > 0")
 
@@ -149,6 +151,9 @@ def projection_sequence(system: CompiledSystem, params, parameter: str, values, 
             break
         new = np.concatenate([np.linspace(t.lower, t.upper, points_per_round + 2)[1:-1]
                               for t in wide])
+        new = np.setdiff1d(new, values)     # brackets as narrow as floating point allows
+        if new.size == 0:
+            break
         if values.size + new.size > max_points:
             break
         rounds += 1

@@ -62,7 +62,11 @@ class ThresholdBracket:
 
 @dataclass(frozen=True)
 class ThresholdLadder:
-    """The search repeated at growing end times; ``final`` is the converged rung."""
+    """The search repeated at growing end times.
+
+    ``final`` is the last rung computed (every problem is recomputed on each rung);
+    ``end_time_used[k]`` is the end time at which problem k first met the convergence.
+    """
 
     rungs: list[ThresholdBracket] = field(default_factory=list)
     converged: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
@@ -82,13 +86,16 @@ def _broadcast(name: str, value, k: int) -> np.ndarray:
 
 def critical_values(system: CompiledSystem, params, parameter: str, lower, upper, x0,
                     t_end: float, *, tolerance, points: int = 7, rtol: float = 1e-10,
-                    atol: float = 1e-12,
+                    atol: float = 1e-12, max_rounds: int = 200,
                     progress: Callable[[str], None] | None = None) -> ThresholdBracket:
     """Bracket, for each of K problems, the value of ``parameter`` where divergence begins.
 
     ``params`` (K, m) or (m,) are the base parameter vectors, ``x0`` (K, n) or (n,) the
     initial states, ``lower``/``upper``/``tolerance`` numbers or (K,) arrays.  The search
-    ends when every bracket is at most ``tolerance`` wide.
+    ends when every bracket is at most ``tolerance`` wide, or as narrow as floating point
+    allows (no representable value strictly inside).  A run counts as divergent when the
+    integrator's divergence stop fires or it fails (step underflow, ``max_steps``): a
+    failure to continue is a loss of the motion too.
     """
     index = system.parameter_index(parameter)
     params = np.atleast_2d(np.asarray(params, dtype=float))
@@ -121,12 +128,22 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
     t_bad = np.where(bracketed & ~d_lo, t_ends[k:], t_ends[:k])
     evaluations, rounds = 2 * k, 0
     frac = np.arange(1, points + 1) / (points + 1)
+    resolved = np.zeros(k, bool)      # bracket as narrow as floating point allows
     while True:
-        open_ = np.flatnonzero(bracketed & (np.abs(bad - good) > tol * (1 + 1e-12)))
+        open_ = np.flatnonzero(bracketed & ~resolved & (np.abs(bad - good) > tol * (1 + 1e-12)))
         if open_.size == 0:
             break
-        rounds += 1
+        if rounds >= max_rounds:
+            raise RuntimeError(f"critical_values: {open_.size} bracket(s) still wider than the "
+                               f"tolerance after max_rounds = {max_rounds} rounds")
         trial = good[open_, None] + (bad - good)[open_, None] * frac[None, :]   # (O, P) from the bounded side
+        inside = (trial != good[open_, None]) & (trial != bad[open_, None])
+        stuck = ~inside.any(axis=1)
+        resolved[open_[stuck]] = True
+        if stuck.all():
+            break
+        open_, trial = open_[~stuck], trial[~stuck]
+        rounds += 1
         d, t = diverged(np.repeat(open_, points), trial.ravel())
         d, t = d.reshape(trial.shape), t.reshape(trial.shape)
         evaluations += d.size
