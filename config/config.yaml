@@ -69,7 +69,8 @@ studies:
     cases:
       fp1_wy: {feature_point: FP1, component: wy2, max: {value: 10.0, unit: m s-1}, step: {value: 0.25, unit: m s-1}}
       fp1_wz: {feature_point: FP1, component: wz2, max: {value: 10.0, unit: m s-1}, step: {value: 0.25, unit: m s-1}}
-      fp2_wy: {feature_point: FP2, component: wy2, max: {value: 40.0, unit: m s-1}, step: {value: 1.0, unit: m s-1}}
+      fp2_wy: {feature_point: FP2, component: wy2, max: {value: 40.0, unit: m s-1}, step: {value: 1.0, unit: m s-1},
+               compare: {feature_point: FP1, claim: equilibrium.fp1_resists_better}}
       fp2_wz: {feature_point: FP2, component: wz2, max: {value: 40.0, unit: m s-1}, step: {value: 1.0, unit: m s-1}}
 
   # Table 3: eigenvalues of the Jacobian at the equilibrium.
@@ -208,8 +209,8 @@ studies:
                      claims: {hopf_point: hopf.rho, cycle_amplitude: hopf.cycle_amplitude,
                               protocol_amplitude: hopf.cycle_amplitude.protocol, lyapunov: hopf.first_lyapunov,
                               fold: hopf.cycle_fold}}
-      fp1_rho_wy20: {feature_point: FP1, cycle_steps: 0, fixed: {wy2: {value: 20.0, unit: m s-1}}, claims: {hopf_point: hopf.rho.wy20}}
-      fp1_rho_wy40: {feature_point: FP1, cycle_steps: 0, fixed: {wy2: {value: 40.0, unit: m s-1}}, claims: {hopf_point: hopf.rho.wy40}}
+      fp1_rho_wy20: {feature_point: FP1, cycle_steps: 0, fixed: {wy2: {value: 20.0, unit: m s-1}}, claims: {hopf_point: hopf.rho.wy20, wind_shift: hopf.rho.wy20.shift}}
+      fp1_rho_wy40: {feature_point: FP1, cycle_steps: 0, fixed: {wy2: {value: 40.0, unit: m s-1}}, claims: {hopf_point: hopf.rho.wy40, wind_shift: hopf.rho.wy40.shift}}
 
   # Fig. 12: the trajectory near the static-moment threshold, with the angle delta_c at which
   # the total static moment changes sign and the oscillation amplitude delta_m.

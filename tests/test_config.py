@@ -42,6 +42,26 @@ def test_repository_config_is_valid(config):
     (("studies", "eigenvalues", "cases", "fp1_wy10", "feature_point"), "FP9",
      "'studies.eigenvalues.cases.fp1_wy10.feature_point' = 'FP9': must be one of"),
     (("divergence_bound", "value"), 270.0, "'divergence_bound.value' = 270.0: must be <= 180"),
+    # Sweeps, brackets and windows of the section 4.3-4.4 studies.
+    (("studies", "projection_sequence", "cases", "fp1_rho", "sweep", "start"), -0.1,
+     "'studies.projection_sequence.cases.fp1_rho.sweep.start' = -0.1: must be > 0"),
+    (("studies", "projection_sequence", "cases", "fp1_rho", "sweep", "refine"), 0.5,
+     "'studies.projection_sequence.cases.fp1_rho.sweep.refine' = 0.5: must be <= sweep.step"),
+    (("studies", "projection_sequence", "cases", "fp1_rho", "fixed"),
+     {"density": {"value": 0.3, "unit": "kg m-3"}},
+     "'studies.projection_sequence.cases.fp1_rho.fixed.density'"),
+    (("studies", "projection_sequence", "transient", "value"), 9.0,
+     "'studies.projection_sequence.cases.fp1_rho.transient' = 9.0: must be < duration"),
+    (("studies", "threshold", "cases", "mz2_wind60", "variants", 0, "sweep", "upper"), -1.0,
+     "'studies.threshold.cases.mz2_wind60.variants.0.sweep.upper' = -1.0: must be > lower"),
+    (("studies", "threshold", "cases", "mz2_wind60", "variants", 0, "sweep", "unit"), "1",
+     "'studies.threshold.cases.mz2_wind60.variants.0.sweep.unit' = '1': must be 'rad-3'"),
+    (("studies", "hopf", "protocol_sample_interval", "value"), 10.0,
+     "'studies.hopf.protocol_sample_interval.value' = 10.0: must be <= protocol_duration"),
+    (("studies", "critical_trajectory", "cases", "fp2_mz2_22p7", "sample_interval", "value"), 8.0,
+     "sample_interval.value' = 8.0: must be <= duration"),
+    (("studies", "hopf", "cases", "fp1_rho_wy20", "claims", "hopf_point"), "hopf.rho",
+     "claim 'hopf.rho': already computed by 'studies.hopf.cases.fp1_rho'"),
 ])
 def test_bad_values_are_named(config, schema_path, path, value, expected):
     with pytest.raises(cfg.ConfigError) as info:
@@ -96,3 +116,11 @@ def test_damping_length_option(config):
     p = cfg.parameters_for(c, "FP1")
     assert p.damping_length == pytest.approx(p.length * p.diameter)
     assert cfg.parameters_for(config, "FP1").damping_length == p.length
+
+
+def test_swept_length_is_refused(config, schema_path):
+    sweep = {"parameter": "length", "start": 2.0, "stop": 3.0, "step": 0.1, "refine": 0.01,
+             "unit": "m"}
+    bad = _broken(config, ("studies", "projection_sequence", "cases", "fp1_rho", "sweep"), sweep)
+    with pytest.raises(cfg.ConfigError, match="sweep.parameter' = 'length': must be a field other"):
+        cfg.validate(bad, schema_path)

@@ -23,9 +23,12 @@ def _paper():
     }).set_index("claim")
 
 
+UNITS = {"a.abs": "s-1", "b.rel": "m s-1"}
+
+
 def _claims(values):
-    rows = [{"claim": c, "reproduced": v, "unit": "1", "passed": p, "study_note": ""}
-            for c, (v, p) in values.items()]
+    rows = [{"claim": c, "reproduced": v, "unit": UNITS.get(c, "1"), "passed": p,
+             "study_note": ""} for c, (v, p) in values.items()]
     columns = ["claim", "reproduced", "unit", "passed", "study_note"]
     return pd.DataFrame(rows, columns=columns).set_index("claim")
 
@@ -75,3 +78,10 @@ def test_paper_data_file_is_well_formed():
     assert set(signs) <= {-1.0, 1.0}
     for prefix in ("eig.", "equilibrium.slope.", "phase.", "hopf.", "thr.", "delta_"):
         assert any(c.startswith(prefix) for c in paper.index), prefix
+
+
+def test_a_claim_computed_in_another_unit_is_refused():
+    claims = _claims({"a.abs": (1.0, np.nan)})
+    claims.loc["a.abs", "unit"] = "rad s-1"
+    with pytest.raises(ValueError, match="a.abs"):
+        reproduction_table(claims, _paper())

@@ -29,7 +29,7 @@ from .model import FIELD_SPECS, ParameterError, RocketParameters
 
 __all__ = ["ConfigError", "load_config", "validate", "parameters_for", "initial_state",
            "divergence_bound", "case_slice", "slice_sha256", "STUDIES", "default_schema_path",
-           "overrides", "setting"]
+           "overrides", "setting", "lateral_wind", "UNSWEEPABLE"]
 
 STUDIES = ("phase_trajectories", "equilibrium_branch", "eigenvalues", "calibration",
            "projection_sequence", "threshold", "hopf", "critical_trajectory")
@@ -39,6 +39,9 @@ INITIAL_STATE_UNITS = {"delta1": "angle", "delta2": "angle", "omega_eta": "rad s
 #: Coefficients that belong to one flight condition (not to the airframe).
 FEATURE_POINT_KEYS = ("speed", "spin_rate", "cd", "cl_alpha", "density", "cm_alpha", "cm_q",
                       "cm_magnus")
+#: Fields the configuration derives others from (damping_length from length, S from
+#: diameter): sweeping them alone would leave the derived ones behind.
+UNSWEEPABLE = ("length", "diameter")
 SETTING_UNITS = {"duration": "s", "sample_interval": "s", "max": "m s-1", "step": "m s-1",
                  "transient": "s", "settle_tolerance": "deg", "end_time": "s", "max_end_time": "s",
                  "portrait_density": "kg m-3", "protocol_duration": "s", "protocol_transient": "s", "protocol_sample_interval": "s",
@@ -163,6 +166,8 @@ def _reference_errors(config: dict) -> list[str]:
             refs = [("feature_point", spec.get("feature_point"))]
             refs += [(f"checks.{i}.feature_point", c.get("feature_point"))
                      for i, c in enumerate(spec.get("checks", []))]
+            if "compare" in spec:
+                refs.append(("compare.feature_point", spec["compare"]["feature_point"]))
             for key, fp in refs:
                 if fp is not None and fp not in fps:
                     errors.append(f"config key 'studies.{study}.cases.{case}.{key}' = {fp!r}: "
@@ -194,10 +199,21 @@ def _range_errors(config: dict) -> list[str]:
         if not ok:
             errors.append(f"config key '{key}' = {value!r}: must be {rule}")
 
+    def sweep_errors(key: str, part: dict, ends: tuple[str, str]):
+        sw, name = part["sweep"], part["sweep"]["parameter"]
+        need(name not in UNSWEEPABLE, f"{key}.sweep.parameter", name,
+             f"a field other than {list(UNSWEEPABLE)} (others derive from them)")
+        need(name not in part.get("fixed", {}), f"{key}.fixed.{name}", part.get("fixed", {}).get(name),
+             "absent: the parameter is swept")
+        if FIELD_SPECS.get(name) and FIELD_SPECS[name].rule == "positive":
+            need(sw[ends[0]] > 0, f"{key}.sweep.{ends[0]}", sw[ends[0]],
+                 f"> 0 ({name} must be positive)")
+
     seq = studies.get("projection_sequence")
     if seq:
         for case, spec in seq["cases"].items():
             key = f"studies.projection_sequence.cases.{case}"
+            sweep_errors(key, spec, ("start", "stop"))
             sw = spec["sweep"]
             need(sw["stop"] > sw["start"], f"{key}.sweep.stop", sw["stop"],
                  f"> sweep.start ({sw['start']})")
@@ -216,7 +232,13 @@ def _range_errors(config: dict) -> list[str]:
              "studies.threshold.end_time.value", thr["end_time"]["value"],
              f"<= max_end_time ({thr['max_end_time']['value']} s)")
         for case, spec in thr["cases"].items():
+            if "order_claim" in spec:
+                lateral = [lateral_wind(v) for v in spec["variants"]]
+                need(lateral.count(True) == 1 and lateral.count(False) == 1,
+                     f"studies.threshold.cases.{case}.order_claim", spec["order_claim"],
+                     "given only for a case with one lateral-wind (w_z2) and one other variant")
             for i, var in enumerate(spec["variants"]):
+                sweep_errors(f"studies.threshold.cases.{case}.variants.{i}", var, ("lower", "upper"))
                 sw, key = var["sweep"], f"studies.threshold.cases.{case}.variants.{i}.sweep"
                 need(sw["upper"] > sw["lower"], f"{key}.upper", sw["upper"],
                      f"> lower ({sw['lower']})")
@@ -229,9 +251,45 @@ def _range_errors(config: dict) -> list[str]:
              f"different from start ({br['start']})")
         need(br["step"] <= abs(br["stop"] - br["start"]), "studies.hopf.branch.step", br["step"],
              f"<= |stop - start| ({abs(br['stop'] - br['start']):g})")
-        need(hopf["protocol_transient"]["value"] < hopf["protocol_duration"]["value"],
-             "studies.hopf.protocol_transient.value", hopf["protocol_transient"]["value"],
+        window = hopf["protocol_duration"]["value"] - hopf["protocol_transient"]["value"]
+        need(window > 0, "studies.hopf.protocol_transient.value", hopf["protocol_transient"]["value"],
              f"< protocol_duration ({hopf['protocol_duration']['value']} s)")
+        need(hopf["protocol_sample_interval"]["value"] <= window,
+             "studies.hopf.protocol_sample_interval.value", hopf["protocol_sample_interval"]["value"],
+             f"<= protocol_duration - protocol_transient ({window:g} s)")
+        for case, spec in hopf["cases"].items():
+            need("density" not in spec.get("fixed", {}), f"studies.hopf.cases.{case}.fixed.density",
+                 spec.get("fixed", {}).get("density"), "absent: the branch sweeps the density")
+    crit = studies.get("critical_trajectory")
+    if crit:
+        for case, spec in crit["cases"].items():
+            need(spec["sample_interval"]["value"] <= spec["duration"]["value"],
+                 f"studies.critical_trajectory.cases.{case}.sample_interval.value",
+                 spec["sample_interval"]["value"], f"<= duration ({spec['duration']['value']} s)")
+    errors += _duplicate_claims(studies)
+    return errors
+
+
+def lateral_wind(variant: dict) -> bool:
+    """Whether a threshold variant's wind is lateral (w_z2), swept or fixed."""
+    fixed = variant.get("fixed", {})
+    return variant["sweep"]["parameter"] == "wz2" or fixed.get("wz2", {}).get("value", 0.0) != 0.0
+
+
+def _duplicate_claims(studies: dict) -> list[str]:
+    """Claim ids that more than one case would compute."""
+    seen: dict[str, str] = {}
+    errors = []
+    for study, block in studies.items():
+        for case, spec in block.get("cases", {}).items():
+            ids = list(spec.get("claims", {}).values()) + [v["claim"] for v in spec.get("variants", [])]
+            ids += [spec["order_claim"]] if "order_claim" in spec else []
+            for cid in ids:
+                where = f"studies.{study}.cases.{case}"
+                if cid in seen:
+                    errors.append(f"config key '{where}' claim {cid!r}: already computed by "
+                                  f"'{seen[cid]}'; claim ids must be unique")
+                seen.setdefault(cid, where)
     return errors
 
 
@@ -330,6 +388,8 @@ def case_slice(config: dict, study: str, case: str) -> dict:
                           f"(have {sorted(block['cases'])})")
     spec = block["cases"][case]
     fps = {spec["feature_point"]} if "feature_point" in spec else set(config["feature_points"])
+    if "compare" in spec:
+        fps.add(spec["compare"]["feature_point"])
     if study == "calibration":
         fps = set(config["feature_points"])
     out = {k: copy.deepcopy(config[k]) for k in ("rocket", "options", "initial_state",

@@ -79,6 +79,11 @@ def _verdict(paper: float, reproduced: float, passed: float, tol: float, kind: s
 def reproduction_table(claims: pd.DataFrame, paper: pd.DataFrame | None = None) -> pd.DataFrame:
     """Join computed claims with the paper's (every paper claim gets a row)."""
     paper = paper_claims() if paper is None else paper
+    shared = [c for c in claims.index if c in paper.index]
+    clash = [f"{c} ({claims.loc[c, 'unit']!r} computed, {paper.loc[c, 'unit']!r} in the paper file)"
+             for c in shared if str(claims.loc[c, "unit"]) != str(paper.loc[c, "unit"])]
+    if clash:
+        raise ValueError("claims computed in another unit than the paper's: " + "; ".join(clash))
     ids = list(paper.index) + [c for c in claims.index if c not in paper.index]
     rows = []
     for cid in ids:

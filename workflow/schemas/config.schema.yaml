@@ -177,6 +177,13 @@ properties:
                 component: {enum: [wy2, wz2]}
                 max: {$ref: "#/$defs/positive_setting"}
                 step: {$ref: "#/$defs/positive_setting"}
+                compare:   # a claim that the rocket turns less at another feature point
+                  type: object
+                  additionalProperties: false
+                  required: [feature_point, claim]
+                  properties:
+                    feature_point: {type: string}
+                    claim: {type: string}
       eigenvalues:
         type: object
         additionalProperties: false
@@ -329,6 +336,7 @@ properties:
                     protocol_amplitude: {type: string}
                     lyapunov: {type: string}
                     fold: {type: string}
+                    wind_shift: {type: string}
       critical_trajectory:
         type: object
         additionalProperties: false

@@ -41,9 +41,11 @@ class DatasetEntry:
     ds: xr.Dataset
 
     @property
-    def figure(self) -> str:
-        """The ``figure`` attribute (empty if none)."""
-        return str(self.ds.attrs.get("figure", "")).strip()
+    def figures(self) -> tuple[str, ...]:
+        """The figures the output is drawn in (its ``figure`` attribute: a name or a list)."""
+        value = self.ds.attrs.get("figure", "")
+        names = [value] if isinstance(value, str) else list(np.atleast_1d(value))
+        return tuple(str(n).strip() for n in names if str(n).strip())
 
 
 @dataclass

@@ -116,6 +116,8 @@ def explanation(row: pd.Series) -> str:
         return f"{lead} {note or 'No explanation recorded.'}"
     if verdict == "pending":
         return note or "No configured study computes this claim."
+    if verdict == "reproduced" and expect == "deviate":
+        return f"Expected to deviate, but within the tolerance here. {note}".strip()
     return note
 
 
@@ -189,7 +191,7 @@ def _figure_claims(info: FigureInfo, inputs: ReportInputs) -> pd.DataFrame:
     for _, row in t.iterrows():
         claim, section = str(row["claim"]), str(row["section"])
         source = sources.get(claim)
-        by_output = not section and source is not None and source.figure in info.figures
+        by_output = not section and source is not None and bool(set(source.figures) & set(info.figures))
         keep.append(bool(pattern.search(section) or pattern.search(claim) or by_output))
     return t[keep]
 
@@ -274,7 +276,7 @@ def _critical_findings(entry: DatasetEntry) -> str:
 def _figure_findings(info: FigureInfo, inputs: ReportInputs) -> list[str]:
     """Sentences read off the outputs drawn in the figure."""
     out: list[str] = []
-    drawn = [d for d in inputs.datasets if d.figure in info.figures]
+    drawn = [d for d in inputs.datasets if set(d.figures) & set(info.figures)]
     for entry in drawn:
         if "projection" in entry.ds.variables:
             out.append(_sequence_findings(entry))

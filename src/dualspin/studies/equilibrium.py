@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from .. import config as cfg
 from ..engine import classify_equilibrium, continue_equilibrium, sorted_eigenvalues
 from ..model import air_relative_angle_of_attack, total_angle_of_attack
 from .common import DEG, ClaimSet, parameters_from_slice, rocket_system
@@ -27,6 +28,23 @@ def line_through_origin(w: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     """Least-squares slope ``k`` of ``y ≈ k w`` and the largest residual ``max |y − k w|``."""
     k = float(np.dot(w, y) / np.dot(w, w))
     return k, float(np.max(np.abs(y - k * w)))
+
+
+def _compare(slice_: dict, spec: dict, comp: str, w: np.ndarray, slope: float, claims: ClaimSet,
+             progress) -> None:
+    """Claim that the rocket turns less at the other feature point under the same winds."""
+    other = spec["compare"]["feature_point"]
+    p = cfg.parameters_for(slice_, other)
+    branch = continue_equilibrium(rocket_system(), p, comp, w, np.zeros(4))
+    acted = 0 if comp == "wy2" else 1
+    slope_other, _ = line_through_origin(w[1:], branch.state[1:, acted] * DEG)
+    ratio = abs(slope) / abs(slope_other)
+    if progress:
+        progress(f"{other} under the same {comp}: slope {slope_other:.5f} deg/(m/s)")
+    claims.add(spec["compare"]["claim"], ratio, "1", passed=ratio > 1.0,
+               note=f"equilibrium shift per m/s of {comp}: {abs(slope):.4g} deg at "
+                    f"{spec['feature_point']} against {abs(slope_other):.4g} deg at {other} "
+                    f"(0 to {w[-1]:g} m/s)")
 
 
 def equilibrium_branch(slice_: dict, progress=None) -> xr.Dataset:
@@ -64,6 +82,9 @@ def equilibrium_branch(slice_: dict, progress=None) -> xr.Dataset:
                note=(f"delta{acted + 1} slope; largest departure from the line "
                      f"{departure:.3g} deg = {departure / span:.2%} of the {span:.3g} deg offset; "
                      f"{'all' if np.all(kinds == 'stable focus') else 'not all'} points stable foci"))
+
+    if "compare" in spec:
+        _compare(slice_, spec, comp, w, slope, claims, progress)
 
     ds = xr.Dataset(
         {

@@ -75,6 +75,11 @@ def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
 
     hopfs = detect_hopf(system, p, "density", rho, x_start)
     hopf = max(hopfs, key=lambda h: h.value) if hopfs else None
+    calm_hopf = None
+    if "wind_shift" in spec.get("claims", {}):
+        calm = p.replace(wx2=0.0, wy2=0.0, wz2=0.0)
+        calm_hopfs = detect_hopf(system, calm, "density", rho, np.zeros(4), lyapunov=False)
+        calm_hopf = max(calm_hopfs, key=lambda h: h.value) if calm_hopfs else None
     cycles = None
     n_cycles = int(spec.get("cycle_steps", settings["cycle_steps"]))
     if hopf is not None and n_cycles > 0:
@@ -114,7 +119,14 @@ def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
     ds = _dataset(rho, branch, modes, hopf, cycles, window, long, rho_p, amp_protocol, amp_long,
                   spec, case, x0)
     claims = _claims(spec.get("claims", {}), hopf, cycles, rho_p, amp_protocol, amp_long, lam_p,
-                     t_win, t_tr, t_long, long)
+                     t_win, t_tr, dt_paper, t_long, long)
+    if "wind_shift" in spec.get("claims", {}):
+        shift = (hopf.value / calm_hopf.value - 1.0) if hopf and calm_hopf else math.nan
+        claims.add(spec["claims"]["wind_shift"], shift, "1",
+                   passed=None if np.isfinite(shift) else False,
+                   note=(f"Hopf point {hopf.value:.6f} kg/m3 with this wind against "
+                         f"{calm_hopf.value:.6f} kg/m3 without") if np.isfinite(shift) else
+                   "a Hopf point is missing with or without the wind")
     return xr.merge([ds, claims.to_dataset()], combine_attrs="override") if claims.ids else ds
 
 
@@ -131,8 +143,8 @@ def _cycle_amplitude_at(cycles, rho_p: float) -> tuple[float, str]:
     return math.nan, ""
 
 
-def _claims(wanted, hopf, cycles, rho_p, amp_protocol, amp_long, lam_p, t_win, t_tr, t_long,
-            long) -> ClaimSet:
+def _claims(wanted, hopf, cycles, rho_p, amp_protocol, amp_long, lam_p, t_win, t_tr, dt_paper,
+            t_long, long) -> ClaimSet:
     claims = ClaimSet()
     if "hopf_point" in wanted:
         if hopf is None:
@@ -178,9 +190,12 @@ def _claims(wanted, hopf, cycles, rho_p, amp_protocol, amp_long, lam_p, t_win, t
                    (f"no fold of cycles within {len(cycles)} continuation steps "
                     f"({cycles.stop_reason})" if cycles is not None else "no cycles continued"))
     if "protocol_amplitude" in wanted:
+        lasting = np.isfinite(amp_long) and amp_long >= 0.5 * amp_protocol
         claims.add(wanted["protocol_amplitude"], amp_protocol, "deg",
-                   note=f"half-range of delta1 sampled every {t_win / 60:.4g} s between "
-                        f"{t_tr:g} s and {t_win:g} s: a decaying transient, not a cycle")
+                   note=f"half-range of delta1 sampled every {dt_paper:.4g} s between {t_tr:g} s "
+                        f"and {t_win:g} s; "
+                        + ("the long run keeps an oscillation of this size" if lasting else
+                           f"a transient: {amp_long:.3g} deg are left after {t_long:g} s"))
     return claims
 
 

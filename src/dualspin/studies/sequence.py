@@ -39,8 +39,6 @@ __all__ = ["projection_sequence_study", "SYMBOLS", "sweep_values"]
 SYMBOLS = {"density": "ρ", "wy2": "w_y2", "wz2": "w_z2", "wx2": "w_x2", "cm_alpha3": "m_z2",
            "cm_q3": "m_zz2", "cm_alpha": "m_z0", "cm_q": "m_zz0", "cm_magnus": "m_y",
            "speed": "v", "spin_rate": "ω_aξ", "cl_alpha": "c_y", "cd": "c_x", "mass": "m"}
-#: Derived in the configuration from other fields, so they cannot be swept alone.
-UNSWEEPABLE = ("length", "diameter")
 #: The Poincaré section of each projected angle: its own rate, crossed downwards.
 SECTIONS = {"delta1": rocket_delta1_rate_compiled, "delta2": rocket_delta2_rate_compiled}
 #: Poincaré crossings kept per trajectory.
@@ -58,7 +56,7 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
     settings, spec = slice_["study"]["settings"], slice_["study"]["spec"]
     case = slice_["study"]["case"]
     sweep, name = spec["sweep"], spec["sweep"]["parameter"]
-    if name in UNSWEEPABLE:
+    if name in cfg.UNSWEEPABLE:
         raise cfg.ConfigError(f"config key 'studies.projection_sequence.cases.{case}.sweep."
                               f"parameter' = {name!r}: cannot be swept (damping_length derives "
                               f"from it); allowed: any other model field")

@@ -36,12 +36,6 @@ def _label(variant: dict) -> str:
     return ", ".join(parts) or "no override"
 
 
-def _lateral(variant: dict) -> bool:
-    """Whether the variant's wind is lateral (w_z2), swept or fixed."""
-    fixed = cfg.overrides(variant.get("fixed"))
-    return variant["sweep"]["parameter"] == "wz2" or fixed.get("wz2", 0.0) != 0.0
-
-
 def threshold_study(slice_: dict, progress=None) -> xr.Dataset:
     """Run one threshold case of the configuration slice."""
     settings, spec = slice_["study"]["settings"], slice_["study"]["spec"]
@@ -132,8 +126,8 @@ def threshold_study(slice_: dict, progress=None) -> xr.Dataset:
                         f"sign patterns of the initial state: {np.nanmin(by_sign[i]):.4g} to "
                         f"{np.nanmax(by_sign[i]):.4g}")
     if "order_claim" in spec:
-        lat = [i for i, v in enumerate(variants) if _lateral(v)]
-        ver = [i for i, v in enumerate(variants) if not _lateral(v)]
+        lat = [i for i, v in enumerate(variants) if cfg.lateral_wind(v)]
+        ver = [i for i, v in enumerate(variants) if not cfg.lateral_wind(v)]
         if len(lat) != 1 or len(ver) != 1:
             raise cfg.ConfigError(f"config key 'studies.threshold.cases.{case}.order_claim': needs "
                                   f"exactly one variant with lateral wind w_z2 and one without")
