@@ -1,6 +1,7 @@
 # One job per (study, case): config slice in, one NetCDF file out.
-# Studies: phase_trajectories (Fig. 3), equilibrium_branch (Fig. 4),
-# eigenvalues (Table 3), calibration (parameters the paper omits).
+# Studies: phase_trajectories (Fig. 3), equilibrium_branch (Fig. 4), eigenvalues (Table 3),
+# calibration (parameters the paper omits), projection_sequence (Figs. 6, 8-11),
+# threshold (section 4.4), hopf (section 4.3, Fig. 7), critical_trajectory (Fig. 12).
 
 
 wildcard_constraints:

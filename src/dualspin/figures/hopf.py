@@ -221,6 +221,12 @@ def _case_summary(ds: xr.Dataset) -> str:
     return text + (f" ({kind})" if kind else "")
 
 
+def _portrait_density(datasets) -> float:
+    """The density of the Fig. 7 portrait [kg/m³] (NaN if no Dataset has one)."""
+    return next((float(d.attrs["portrait_density"]) for d in datasets
+                 if "portrait_density" in d.attrs), math.nan)
+
+
 def _analysis_legend(fig, datasets, colours) -> None:
     """One legend below both panels: cases by colour, then line and marker meanings."""
     handles = [Line2D([], [], color=c, lw=1.8, label=_case_summary(ds))
@@ -245,7 +251,8 @@ def _analysis_legend(fig, datasets, colours) -> None:
         handles.append(Line2D([], [], label=f"paper: Hopf point ρ ≈ {rho:g} kg/m³", **PAPER_LINE))
     if math.isfinite(amplitude):
         handles.append(Line2D([], [], marker="*", ms=7, color="black", linestyle="none",
-                              label=f"paper: limit cycle {amplitude:g}° at ρ = 0.35 kg/m³"))
+                              label=f"paper: limit cycle {amplitude:g}° at ρ = "
+                                    f"{_portrait_density(datasets):g} kg/m³"))
     fig.legend(handles=handles, loc="outside lower center", ncols=3)
 
 
@@ -271,9 +278,8 @@ def hopf_analysis(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> No
             if math.isfinite(rho):
                 ax.axvline(rho, **PAPER_LINE)
             ax.set_xlabel(r"air density $\rho$ [kg/m³]")
-        portrait = next((float(d.attrs["portrait_density"]) for d in datasets
-                         if "portrait_density" in d.attrs), 0.35)
-        if math.isfinite(amplitude):
+        portrait = _portrait_density(datasets)
+        if math.isfinite(amplitude) and math.isfinite(portrait):
             ax_amp.plot(portrait, amplitude, marker="*", ms=7, color="black",
                         linestyle="none", zorder=6)
         ax_eig.set_ylabel(r"real part of the eigenvalue pair Re $\lambda$ [1/s]")

@@ -144,8 +144,8 @@ def _claims(wanted: dict, seq, unit: str) -> ClaimSet:
                    unit, passed=None if t else False, note=("largest value where the sampled projection stops being a point: "
                                + bracket.format(t.lower, t.upper)) if t else
                    "the projection is never a point in the sweep: its half-range after the "
-                   f"transient falls from {seq.amplitude[0] * DEG:.3g} deg to "
-                   f"{seq.amplitude[-1] * DEG:.3g} deg without a jump")
+                   f"transient goes from {seq.amplitude[0] * DEG:.3g} deg at the start to "
+                   f"{seq.amplitude[-1] * DEG:.3g} deg at the end of the sweep")
     if "divergence" in wanted:
         bounded_at_start = seq.status[0] != DIVERGED
         hits = [t for t in seq.transitions if DIVERGED in (t.from_status, t.to_status)]
