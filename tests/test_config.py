@@ -60,6 +60,8 @@ def test_repository_config_is_valid(config):
      "'studies.hopf.protocol_sample_interval.value' = 10.0: must be <= protocol_duration"),
     (("studies", "critical_trajectory", "cases", "fp2_mz2_22p7", "sample_interval", "value"), 8.0,
      "sample_interval.value' = 8.0: must be <= duration"),
+    (("studies", "calibration", "cases", "table3", "exclude", 0), "eig.fp1.wy10wz1.mode1.re",
+     "exclude.0' = 'eig.fp1.wy10wz1.mode1.re': must be a Table 3 claim id"),
     (("studies", "hopf", "cases", "fp1_rho_wy20", "claims", "hopf_point"), "hopf.rho",
      "claim 'hopf.rho': already computed by 'studies.hopf.cases.fp1_rho'"),
 ])

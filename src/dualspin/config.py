@@ -177,6 +177,13 @@ def _reference_errors(config: dict) -> list[str]:
                     errors.append(f"config key 'studies.{study}.cases.{case}.checks.{i}' = "
                                   f"{chk!r}: freeing {chk['free']!r} needs a feature_point "
                                   f"(one of {fps})")
+            if study == "calibration":
+                known = _table3_claims()
+                for i, cid in enumerate(spec.get("exclude", [])):
+                    if cid not in known:
+                        errors.append(f"config key 'studies.{study}.cases.{case}.exclude.{i}' = "
+                                      f"{cid!r}: must be a Table 3 claim id of the paper file "
+                                      f"(e.g. {sorted(known)[0]!r})")
             if study == "equilibrium_branch" and "step" in spec and "max" in spec:
                 if spec["step"]["value"] > spec["max"]["value"]:
                     errors.append(f"config key 'studies.{study}.cases.{case}.step.value' = "
@@ -188,6 +195,13 @@ def _reference_errors(config: dict) -> list[str]:
                       f"{sample['sample_interval']['value']!r}: must be <= duration "
                       f"({sample['duration']['value']} s)")
     return errors
+
+
+def _table3_claims() -> set[str]:
+    """Claim ids of the numeric Table 3 entries (``eig.<fp>.<case>.<mode>.<re|im>``)."""
+    from .paper import paper_claims
+
+    return {c for c in paper_claims().index if c.startswith("eig.") and c.endswith((".re", ".im"))}
 
 
 def _range_errors(config: dict) -> list[str]:
