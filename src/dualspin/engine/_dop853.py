@@ -75,7 +75,7 @@ _SEC = None
 _HAS_DIV = False
 _HAS_SEC = False
 # ... and to the compiled copies of the templates, which call each other by these names.
-_step = _dense = _initial_step = _event_value = _locate = _integrate_one = None
+_stages = _step = _dense = _initial_step = _event_value = _locate = _integrate_one = None
 
 
 # -- system-independent kernels ------------------------------------------------------------
@@ -157,6 +157,18 @@ def _dense_eval(theta, y_old, F, out):
 
 
 # -- templates calling the system (see the module docstring) -------------------------------
+def _stages_template(y, h, p, K, tmp, first, last):
+    """Stages ``K[s] = f(y + h Σ_{j<s} A[s, j] K[j])`` for ``first ≤ s < last``."""
+    n = y.size
+    for s in range(first, last):
+        for i in range(n):
+            acc = 0.0
+            for j in range(s):
+                acc += A[s, j] * K[j, i]
+            tmp[i] = y[i] + acc * h
+        _RHS(tmp, p, K[s])
+
+
 def _step_template(y, f, h, p, K, y_new, f_new, tmp):
     """One DOP853 step of size ``h`` from ``(y, f = f(y))``: stages into ``K[0:13]``.
 
@@ -166,13 +178,7 @@ def _step_template(y, f, h, p, K, y_new, f_new, tmp):
     n = y.size
     for i in range(n):
         K[0, i] = f[i]
-    for s in range(1, N_STAGES):
-        for i in range(n):
-            acc = 0.0
-            for j in range(s):
-                acc += A[s, j] * K[j, i]
-            tmp[i] = y[i] + acc * h
-        _RHS(tmp, p, K[s])
+    _stages(y, h, p, K, tmp, 1, N_STAGES)
     for i in range(n):
         acc = 0.0
         for j in range(N_STAGES):
@@ -191,13 +197,7 @@ def _dense_template(y_old, y_new, f_new, h, p, K, F, tmp):
     ``y`` and ``f`` at both ends, ``F[3:7] = h D K``.
     """
     n = y_old.size
-    for s in range(N_STAGES + 1, N_STAGES_EXTENDED):
-        for i in range(n):
-            acc = 0.0
-            for j in range(s):
-                acc += A[s, j] * K[j, i]
-            tmp[i] = y_old[i] + acc * h
-        _RHS(tmp, p, K[s])
+    _stages(y_old, h, p, K, tmp, N_STAGES + 1, N_STAGES_EXTENDED)
     for i in range(n):
         dy = y_new[i] - y_old[i]
         F[0, i] = dy
@@ -493,6 +493,7 @@ def _driver_template(params, x0, order, t_end, transient, sample_time, save_time
 
 
 _TEMPLATES = {
+    "_stages": _stages_template,
     "_step": _step_template,
     "_dense": _dense_template,
     "_initial_step": _initial_step_template,
