@@ -271,6 +271,10 @@ def _range_errors(config: dict) -> list[str]:
         need(hopf["protocol_sample_interval"]["value"] <= window,
              "studies.hopf.protocol_sample_interval.value", hopf["protocol_sample_interval"]["value"],
              f"<= protocol_duration - protocol_transient ({window:g} s)")
+        need(hopf["long_duration"]["value"] >= hopf["protocol_duration"]["value"],
+             "studies.hopf.long_duration.value", hopf["long_duration"]["value"],
+             f">= protocol_duration ({hopf['protocol_duration']['value']} s): the window is "
+             "the start of the long run")
         for case, spec in hopf["cases"].items():
             need("density" not in spec.get("fixed", {}), f"studies.hopf.cases.{case}.fixed.density",
                  spec.get("fixed", {}).get("density"), "absent: the branch sweeps the density")

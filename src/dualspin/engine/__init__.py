@@ -9,7 +9,8 @@ from .batch import (STATUS_DIVERGED, STATUS_FAILED, STATUS_OK, BatchSolution, Co
                     integrate_batch)
 from .equilibria import ContinuationError, NewtonError, continue_equilibrium, newton_equilibrium
 from .hopf import (HopfError, HopfPoint, detect_hopf, eigenvalues_along_branch,
-                   first_lyapunov_coefficient, refine_hopf, track_eigenvalues)
+                   first_lyapunov_coefficient, hopf_points_on_branch, refine_hopf,
+                   track_eigenvalues)
 from .periodic import (CycleBranch, CycleFold, PeriodicOrbit, ShootingError,
                        continue_cycles_from_hopf, floquet_multipliers, monodromy, sample_orbit,
                        shoot_periodic_orbit)
@@ -29,7 +30,8 @@ __all__ = [
     "integrate", "Trajectory", "CompiledSystem", "BatchSolution", "integrate_batch",
     "STATUS_OK", "STATUS_DIVERGED", "STATUS_FAILED",
     # Hopf points, periodic orbits
-    "HopfPoint", "HopfError", "detect_hopf", "refine_hopf", "first_lyapunov_coefficient",
+    "HopfPoint", "HopfError", "detect_hopf", "hopf_points_on_branch", "refine_hopf",
+    "first_lyapunov_coefficient",
     "eigenvalues_along_branch", "track_eigenvalues", "PeriodicOrbit", "CycleBranch", "CycleFold",
     "ShootingError", "monodromy", "floquet_multipliers", "shoot_periodic_orbit", "sample_orbit",
     "continue_cycles_from_hopf",

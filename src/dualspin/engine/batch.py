@@ -85,7 +85,7 @@ from numba.core.dispatcher import Dispatcher
 from . import _dop853
 from ._dop853 import STATUS_DIVERGED, STATUS_FAILED, STATUS_OK
 
-__all__ = ["CompiledSystem", "BatchSolution", "integrate_batch", "STATUS_OK",
+__all__ = ["CompiledSystem", "BatchSolution", "integrate_batch", "sample_grid", "STATUS_OK",
            "STATUS_DIVERGED", "STATUS_FAILED"]
 
 _EPS = float(np.finfo(float).eps)
@@ -291,7 +291,7 @@ def integrate_batch(system: CompiledSystem, params, x0, t_end: float, *,
 
     transient = _number("transient", transient, lambda v: 0.0 <= v <= t_end,
                         f"a finite number in [0, t_end = {t_end!r}] [s]")
-    sample_time = _sample_grid(sample_interval, transient, t_end)
+    sample_time = sample_grid(sample_interval, transient, t_end)
     save_time = _save_times(save_times, t_end)
     save_order = np.argsort(save_time, kind="stable").astype(np.int64)
     save_sorted = np.ascontiguousarray(save_time[save_order])
@@ -436,7 +436,11 @@ def _atol(atol, n: int) -> np.ndarray:
     return np.ascontiguousarray(arr)
 
 
-def _sample_grid(sample_interval, transient: float, t_end: float) -> np.ndarray:
+def sample_grid(sample_interval, transient: float, t_end: float) -> np.ndarray:
+    """The sample times ``transient + k·sample_interval ≤ t_end`` [s] of :func:`integrate_batch`.
+
+    Empty for ``sample_interval=None``.
+    """
     if sample_interval is None:
         return np.empty(0)
     dt = _number("sample_interval", sample_interval, lambda v: v > 0.0,

@@ -55,7 +55,8 @@ from .stability import sorted_eigenvalues
 from .system import System
 
 __all__ = ["HopfError", "HopfPoint", "eigenvalues_along_branch", "track_eigenvalues",
-           "detect_hopf", "refine_hopf", "first_lyapunov_coefficient", "CRITICALITIES"]
+           "detect_hopf", "hopf_points_on_branch", "refine_hopf", "first_lyapunov_coefficient",
+           "CRITICALITIES"]
 
 CRITICALITIES = ("supercritical", "subcritical", "degenerate")
 
@@ -193,15 +194,29 @@ def detect_hopf(system: System, p: Any, name: str, values, x0, *, rtol: float = 
     Returned in the order of ``values``.  A real eigenvalue changing sign (fold or
     branch point) is not a Hopf point and is ignored.
     """
-    values = np.asarray(values, dtype=float)
-    branch = continue_equilibrium(system, p, name, values, x0, **newton_kw)
-    ev = track_eigenvalues(eigenvalues_along_branch(system, branch, p))
+    branch = continue_equilibrium(system, p, name, np.asarray(values, dtype=float), x0,
+                                  **newton_kw)
+    return hopf_points_on_branch(system, p, branch, rtol=rtol, lyapunov=lyapunov,
+                                 fd_step=fd_step, **newton_kw)
+
+
+def hopf_points_on_branch(system: System, p: Any, branch: EquilibriumBranch,
+                          eigenvalues=None, *, rtol: float = 1e-10, lyapunov: bool = True,
+                          fd_step: float | None = None, **newton_kw) -> list[HopfPoint]:
+    """The Hopf points of an equilibrium branch already followed (see :func:`detect_hopf`).
+
+    ``eigenvalues`` (K, n) along the branch may be passed when they are at hand
+    (:func:`eigenvalues_along_branch`); they are tracked here.
+    """
+    values = branch.parameter
+    raw = eigenvalues_along_branch(system, branch, p) if eigenvalues is None else eigenvalues
+    ev = track_eigenvalues(raw)
     found = []
     for k in range(len(values) - 1):
         for j in range(ev.shape[1]):
             if _crosses(ev[k, j], ev[k + 1, j]):
                 found.append(refine_hopf(
-                    system, p, name, (values[k], values[k + 1]), branch.state[k],
+                    system, p, branch.name, (values[k], values[k + 1]), branch.state[k],
                     eigenvalue_guess=(ev[k, j], ev[k + 1, j]), rtol=rtol, samples=3,
                     lyapunov=lyapunov, fd_step=fd_step, **newton_kw))
     return found

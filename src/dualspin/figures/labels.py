@@ -12,6 +12,8 @@ import functools
 import math
 import re
 
+from ..model import FIELD_SPECS, PAPER_SYMBOLS
+
 __all__ = ["unit_text", "symbol_tex", "axis_label", "fmt", "paper_value", "FIELD_SYMBOLS",
            "COMPONENT_NAMES", "fixed_conditions", "case_wind"]
 
@@ -19,15 +21,6 @@ _SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 _GREEK = {"ρ": r"\rho", "δ": r"\delta", "ω": r"\omega", "η": r"\eta", "ζ": r"\zeta",
           "λ": r"\lambda", "μ": r"\mu", "α": r"\alpha"}
 _TOKEN = re.compile(r"^([A-Za-z]+)(-?\d+)?$")
-
-#: Field name -> (mathtext symbol, CF unit) of the parameters the studies fix or sweep.
-FIELD_SYMBOLS = {
-    "density": (r"$\rho$", "kg m-3"),
-    "wy2": (r"$w_{y2}$", "m s-1"),
-    "wz2": (r"$w_{z2}$", "m s-1"),
-    "cm_alpha3": (r"$m_{z2}$", "rad-3"),
-    "cm_q3": (r"$m_{zz2}$", "rad-2"),
-}
 
 #: State component -> (what it is, its mathtext symbol).
 COMPONENT_NAMES = {
@@ -73,6 +66,11 @@ def symbol_tex(symbol: str) -> str:
     base, _, sub = symbol.partition("_")
     base = "".join(_GREEK.get(c, c) for c in base)
     return f"${base}_{{{sub}}}$" if sub else f"${base}$"
+
+
+#: Field name -> (mathtext symbol, CF unit) of the parameters the studies fix or sweep.
+FIELD_SYMBOLS = {name: (symbol_tex(PAPER_SYMBOLS[name]), FIELD_SPECS[name].unit)
+                 for name in ("density", "wy2", "wz2", "cm_alpha3", "cm_q3")}
 
 
 def axis_label(name: str, symbol: str, units: str | None) -> str:

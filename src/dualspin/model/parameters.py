@@ -43,7 +43,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["ParameterError", "RocketParameters", "LIFT_WIND_MODES", "FIELD_SPECS", "Scalar"]
+__all__ = ["ParameterError", "RocketParameters", "LIFT_WIND_MODES", "FIELD_SPECS", "PAPER_SYMBOLS",
+           "Scalar"]
 
 #: A field value: one number, or an array of them for a batch of parameter sets.
 Scalar = float | np.ndarray
@@ -90,6 +91,14 @@ FIELD_SPECS: dict[str, FieldSpec] = {
     "wy2": FieldSpec("m s-1", "wind along Y2 (vertical)", "finite"),
     "wz2": FieldSpec("m s-1", "wind along Z2 (lateral)", "finite"),
 }
+
+#: How the paper writes the fields that studies sweep or fix (plain text, ``_`` subscript).
+PAPER_SYMBOLS: dict[str, str] = {
+    "density": "ρ", "wy2": "w_y2", "wz2": "w_z2", "wx2": "w_x2", "cm_alpha3": "m_z2",
+    "cm_q3": "m_zz2", "cm_alpha": "m_z0", "cm_q": "m_zz0", "cm_magnus": "m_y", "speed": "v",
+    "spin_rate": "ω_aξ", "cl_alpha": "c_y", "cd": "c_x", "mass": "m",
+}
+
 
 _RULE_TEXT = {"positive": "a finite number > 0", "nonnegative": "a finite number >= 0",
               "finite": "a finite number"}

@@ -21,7 +21,8 @@ from ..model import STATE_NAMES, RocketParameters, jacobian, rhs, total_angle_of
 from ..model.compiled import PARAMETER_NAMES, rocket_divergence_compiled, rocket_rhs_compiled
 
 __all__ = ["rocket_system", "rocket_compiled_system", "ClaimSet", "wind_tag",
-           "parameters_from_slice", "case_parameters", "sign_combinations", "attrs"]
+           "parameters_from_slice", "case_parameters", "sign_combinations", "parameter_grid",
+           "attrs"]
 
 DEG = 180.0 / math.pi
 
@@ -62,6 +63,12 @@ def sign_combinations(x0) -> tuple[np.ndarray, list[str]]:
                       for k in range(2 ** n)])
     patterns = ["".join("+" if s > 0 else "-" for s in row) for row in signs]
     return signs * mag, patterns
+
+
+def parameter_grid(start: float, stop: float, step: float) -> np.ndarray:
+    """``start, start ± step, …`` towards ``stop`` (included when on the grid); ``step > 0``."""
+    n = int(math.floor(abs(stop - start) / step + 1e-9)) + 1
+    return start + math.copysign(step, stop - start) * np.arange(n)
 
 
 def attrs(long_name: str, units: str) -> dict[str, str]:

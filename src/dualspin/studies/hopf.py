@@ -24,11 +24,13 @@ import xarray as xr
 
 from .. import config as cfg
 from ..engine import NewtonError, continue_equilibrium, newton_equilibrium, oscillation_modes
-from ..engine.batch import integrate_batch
-from ..engine.hopf import HopfError, detect_hopf, eigenvalues_along_branch
+from ..engine.batch import integrate_batch, sample_grid
+from ..engine.hopf import (HopfError, detect_hopf, eigenvalues_along_branch,
+                           hopf_points_on_branch)
 from ..engine.periodic import ShootingError, continue_cycles_from_hopf
 from ..model.compiled import parameter_vector
-from .common import DEG, ClaimSet, attrs, case_parameters, rocket_compiled_system, rocket_system
+from .common import (DEG, ClaimSet, attrs, case_parameters, parameter_grid,
+                     rocket_compiled_system, rocket_system)
 
 __all__ = ["hopf_study"]
 
@@ -39,12 +41,6 @@ LONG_TAIL = 7.0
 #: Cycle continuation in the scaled variables (δ/0.6 rad, T/T_H, ρ/0.1 kg m-3): the
 #: branch is nearly vertical in ρ, so steps are sized for the amplitude.
 CYCLE_STEP, CYCLE_MAX_STEP, CYCLE_STATE_SCALE, CYCLE_PARAMETER_SCALE = 0.3, 2.0, 0.6, 0.1
-
-
-def _density_grid(branch: dict) -> np.ndarray:
-    start, stop, step = branch["start"], branch["stop"], branch["step"]
-    n = int(math.floor(abs(stop - start) / step + 1e-9)) + 1
-    return start + math.copysign(step, stop - start) * np.arange(n)
 
 
 def _half_range(x: np.ndarray) -> float:
@@ -61,7 +57,8 @@ def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
     p = case_parameters(slice_, spec.get("fixed"))
     bound = cfg.divergence_bound(slice_)
     system = rocket_system(bound)
-    rho = _density_grid(settings["branch"])
+    br = settings["branch"]
+    rho = parameter_grid(br["start"], br["stop"], br["step"])
 
     x_start, _ = newton_equilibrium(system, p.replace(density=float(rho[0])), np.zeros(4))
     branch = continue_equilibrium(system, p, "density", rho, x_start)
@@ -73,7 +70,7 @@ def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
     log(f"equilibrium followed over {rho.size} densities; largest Re(lambda) "
         f"{np.nanmax(ev.real):.4g} 1/s")
 
-    hopfs = detect_hopf(system, p, "density", rho, x_start)
+    hopfs = hopf_points_on_branch(system, p, branch, ev)
     hopf = max(hopfs, key=lambda h: h.value) if hopfs else None
     calm_hopf = None
     if "wind_shift" in spec.get("claims", {}):
@@ -104,10 +101,14 @@ def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
     x0 = cfg.initial_state(slice_)
     pv = parameter_vector(p.replace(density=rho_p), bound)
     csys = rocket_compiled_system()
-    window = integrate_batch(csys, pv, x0, t_win, sample_interval=PORTRAIT_DT)
-    strobe = integrate_batch(csys, pv, x0, t_win, sample_interval=dt_paper, transient=t_tr)
-    long = integrate_batch(csys, pv, x0, t_long, sample_interval=LONG_DT)
-    amp_protocol = _half_range(strobe.samples[0, :, 0]) * DEG
+    # One run serves all three views: the long run, and within its first seconds the
+    # dense portrait and the paper's stroboscopic samples.
+    portrait_time = sample_grid(PORTRAIT_DT, 0.0, t_win)
+    strobe_time = sample_grid(dt_paper, t_tr, t_win)
+    long = integrate_batch(csys, pv, x0, t_long, sample_interval=LONG_DT,
+                           save_times=np.concatenate([portrait_time, strobe_time]))
+    portrait, strobe = long.saved[0, :portrait_time.size], long.saved[0, portrait_time.size:]
+    amp_protocol = _half_range(strobe[:, 0]) * DEG
     tail = long.sample_time >= t_long - LONG_TAIL
     amp_long = math.nan if long.diverged[0] else _half_range(long.samples[0, tail, 0]) * DEG
     x_eq_p, _ = newton_equilibrium(system, p.replace(density=rho_p), branch.state[0])
@@ -116,8 +117,8 @@ def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
         f"{amp_long:.3g} deg at the end of {t_long:g} s; Re(lambda) = "
         f"{', '.join(f'{l.real:.4g}' for l in lam_p)} 1/s")
 
-    ds = _dataset(rho, branch, modes, hopf, cycles, window, long, rho_p, amp_protocol, amp_long,
-                  spec, case, x0)
+    ds = _dataset(rho, branch, modes, hopf, cycles, portrait_time, portrait, long, rho_p,
+                  amp_protocol, amp_long, spec, case, x0)
     claims = _claims(spec.get("claims", {}), hopf, cycles, rho_p, amp_protocol, amp_long, lam_p,
                      t_win, t_tr, dt_paper, t_long, long)
     if "wind_shift" in spec.get("claims", {}):
@@ -199,8 +200,8 @@ def _claims(wanted, hopf, cycles, rho_p, amp_protocol, amp_long, lam_p, t_win, t
     return claims
 
 
-def _dataset(rho, branch, modes, hopf, cycles, window, long, rho_p, amp_protocol, amp_long, spec,
-             case, x0) -> xr.Dataset:
+def _dataset(rho, branch, modes, hopf, cycles, portrait_time, portrait, long, rho_p, amp_protocol,
+             amp_long, spec, case, x0) -> xr.Dataset:
     n_cyc = len(cycles) if cycles is not None else 0
     folds = cycles.folds if cycles is not None else []
     nan = math.nan
@@ -228,10 +229,10 @@ def _dataset(rho, branch, modes, hopf, cycles, window, long, rho_p, amp_protocol
         "fold_density": ("fold", np.array([f.parameter for f in folds]), attrs("density at a fold of cycles", "kg m-3")),
         "fold_amplitude": ("fold", np.array([f.amplitude[0] * DEG for f in folds]),
                            attrs("delta1 half-range at a fold of cycles", "deg")),
-        "portrait_delta1": ("portrait_time", window.samples[0, :, 0] * DEG, attrs("delta1", "deg")),
-        "portrait_delta2": ("portrait_time", window.samples[0, :, 1] * DEG, attrs("delta2", "deg")),
-        "portrait_omega_eta": ("portrait_time", window.samples[0, :, 2], attrs("omega_eta", "rad s-1")),
-        "portrait_omega_zeta": ("portrait_time", window.samples[0, :, 3], attrs("omega_zeta", "rad s-1")),
+        "portrait_delta1": ("portrait_time", portrait[:, 0] * DEG, attrs("delta1", "deg")),
+        "portrait_delta2": ("portrait_time", portrait[:, 1] * DEG, attrs("delta2", "deg")),
+        "portrait_omega_eta": ("portrait_time", portrait[:, 2], attrs("omega_eta", "rad s-1")),
+        "portrait_omega_zeta": ("portrait_time", portrait[:, 3], attrs("omega_zeta", "rad s-1")),
         "long_delta1": ("long_time", long.samples[0, :, 0] * DEG, attrs("delta1 over the long run", "deg")),
         "amplitude_protocol": ((), amp_protocol,
                                attrs("half-range of delta1 in the paper's window, its sampling", "deg")),
@@ -240,7 +241,7 @@ def _dataset(rho, branch, modes, hopf, cycles, window, long, rho_p, amp_protocol
     coords = {
         "density": ("density", rho, attrs("air density rho", "kg m-3")),
         "mode": ("mode", [1, 2], {"long_name": "eigenvalue pair (1: larger frequency)"}),
-        "portrait_time": ("portrait_time", window.sample_time, attrs("time in the paper's window", "s")),
+        "portrait_time": ("portrait_time", portrait_time, attrs("time in the paper's window", "s")),
         "long_time": ("long_time", long.sample_time, attrs("time of the long run", "s")),
     }
     return xr.Dataset(data, coords=coords, attrs={

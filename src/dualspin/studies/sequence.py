@@ -21,34 +21,23 @@ Claims a case may state (``claims`` in the configuration):
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import xarray as xr
 
 from .. import config as cfg
 from ..engine.sequences import DIVERGED, OSCILLATING, SETTLED, STATUS_MEANINGS, projection_sequence
-from ..model import FIELD_SPECS
+from ..model import FIELD_SPECS, PAPER_SYMBOLS
 from ..model.compiled import (parameter_vector, rocket_delta1_rate_compiled,
                               rocket_delta2_rate_compiled)
-from .common import DEG, ClaimSet, attrs, case_parameters, rocket_compiled_system
+from .common import (DEG, ClaimSet, attrs, case_parameters, parameter_grid,
+                     rocket_compiled_system)
 
-__all__ = ["projection_sequence_study", "SYMBOLS", "sweep_values"]
+__all__ = ["projection_sequence_study"]
 
-#: How the paper writes each parameter that a case may sweep.
-SYMBOLS = {"density": "ρ", "wy2": "w_y2", "wz2": "w_z2", "wx2": "w_x2", "cm_alpha3": "m_z2",
-           "cm_q3": "m_zz2", "cm_alpha": "m_z0", "cm_q": "m_zz0", "cm_magnus": "m_y",
-           "speed": "v", "spin_rate": "ω_aξ", "cl_alpha": "c_y", "cd": "c_x", "mass": "m"}
 #: The Poincaré section of each projected angle: its own rate, crossed downwards.
 SECTIONS = {"delta1": rocket_delta1_rate_compiled, "delta2": rocket_delta2_rate_compiled}
 #: Poincaré crossings kept per trajectory.
 MAX_CROSSINGS = 64
-
-
-def sweep_values(sweep: dict) -> np.ndarray:
-    """The coarse grid start, start + step, …, stop (stop included when on the grid)."""
-    n = int(math.floor((sweep["stop"] - sweep["start"]) / sweep["step"] + 1e-9)) + 1
-    return sweep["start"] + sweep["step"] * np.arange(n)
 
 
 def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
@@ -70,7 +59,7 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
     p = case_parameters(slice_, spec.get("fixed"))
     pv = parameter_vector(p, cfg.divergence_bound(slice_))
     x0 = cfg.initial_state(slice_)
-    values = sweep_values(sweep)
+    values = parameter_grid(sweep["start"], sweep["stop"], sweep["step"])
     if progress:
         progress(f"{values.size} values of {name} in [{values[0]:g}, {values[-1]:g}] "
                  f"{sweep['unit']}, {duration:g} s each")
@@ -115,7 +104,7 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
             "sample_time": ("sample", seq.sample_time, attrs("time of the stroboscopic sample", "s")),
         },
         attrs={
-            "parameter": name, "parameter_symbol": SYMBOLS.get(name, name),
+            "parameter": name, "parameter_symbol": PAPER_SYMBOLS.get(name, name),
             "component": component, "feature_point": spec["feature_point"], "case": case,
             "figure": spec.get("figure", ""), "panel": spec.get("panel", ""),
             "wy2": p.wy2 if name != "wy2" else np.nan,

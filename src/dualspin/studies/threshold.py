@@ -22,17 +22,16 @@ import xarray as xr
 
 from .. import config as cfg
 from ..engine.thresholds import converged_critical_values, critical_values
-from ..model import FIELD_SPECS
+from ..model import FIELD_SPECS, PAPER_SYMBOLS
 from ..model.compiled import parameter_vector
 from .common import ClaimSet, attrs, case_parameters, rocket_compiled_system, sign_combinations
-from .sequence import SYMBOLS
 
 __all__ = ["threshold_study"]
 
 
 def _label(variant: dict) -> str:
     fixed = cfg.overrides(variant.get("fixed"))
-    parts = [f"{SYMBOLS.get(k, k)} = {v:g} {FIELD_SPECS[k].unit}" for k, v in fixed.items()]
+    parts = [f"{PAPER_SYMBOLS.get(k, k)} = {v:g} {FIELD_SPECS[k].unit}" for k, v in fixed.items()]
     return ", ".join(parts) or "no override"
 
 
