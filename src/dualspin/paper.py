@@ -17,6 +17,9 @@ import pandas as pd
 
 __all__ = ["paper_claims", "reference_values", "EXPECTATIONS", "TOLERANCE_KINDS"]
 
+#: Files read here, part of the source digest of every module that imports this one.
+__data_files__ = ("data/paper_claims.csv", "data/reference_values.csv")
+
 EXPECTATIONS = ("reproduce", "deviate")
 TOLERANCE_KINDS = ("abs", "rel", "sign", "check")
 

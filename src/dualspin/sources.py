@@ -1,0 +1,193 @@
+r"""What a piece of code depends on: the source closure of a module and its digest.
+
+Two things must change exactly when the code they stand for changes: the key of a
+compiled integration kernel in the on-disk cache, and the version stamp that
+makes Snakemake rerun a job.  Both are a digest of a *source closure*: a module
+together with every module of the same top-level package that it imports,
+directly or through others, found statically (no import is executed).
+
+Rules
+-----
+* ``import pkg.a``, ``from pkg import a``, ``from .a import x``, ``from . import a``
+  and imports inside functions all count; an import of another top-level package
+  (NumPy, the standard library) does not: its version is recorded separately.
+* The package ``__init__`` files a module's import would execute only as a side
+  effect (its parents) are *not* part of its closure; a package imported by name
+  (``from ..model import X``) is, with everything its ``__init__`` imports.
+* A module may name data files it reads in a module-level tuple
+  ``__data_files__ = ("data/x.csv", ...)``, paths relative to the top-level
+  package directory; their bytes join the digest.
+* Each module enters the digest as its syntax tree with docstrings removed
+  (:func:`ast.dump`), so comments, docstrings, blank lines and formatting do not
+  change it, while any change to what the code does does.
+
+The functions take a module's dotted name and find its file from the top-level
+package's directory, which is where ``root`` says (by default where the package is
+imported from), so a copy of a package elsewhere on disk has its own closure.
+"""
+
+from __future__ import annotations
+
+import ast
+import hashlib
+import importlib.util
+from functools import lru_cache
+from pathlib import Path
+
+__all__ = ["module_file", "source_closure", "source_digest", "package_root"]
+
+
+def package_root(top: str) -> Path:
+    """Directory of the top-level package ``top`` (the one holding its ``__init__.py``)."""
+    spec = importlib.util.find_spec(top)
+    if spec is None or spec.origin is None:
+        raise ValueError(f"package {top!r} cannot be found on sys.path")
+    origin = Path(spec.origin)
+    return origin.parent if origin.name == "__init__.py" else origin
+
+
+def module_file(name: str, root: Path | None = None) -> Path | None:
+    """The source file of module ``name`` under the top-level package directory ``root``.
+
+    None when ``name`` is not a module of that package (for example an attribute
+    imported with ``from pkg.mod import attr``).
+    """
+    top, *rest = name.split(".")
+    root = Path(root) if root is not None else package_root(top)
+    if root.suffix == ".py":               # a top-level module, not a package
+        return root if not rest else None
+    base = root.joinpath(*rest)
+    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _is_package(path: Path) -> bool:
+    return path.name == "__init__.py"
+
+
+def _resolve(module: str, is_package: bool, level: int, target: str | None) -> str:
+    """Absolute dotted name of a relative import ``from <level dots><target>``."""
+    if level == 0:
+        return target or ""
+    parts = module.split(".")
+    base = parts if is_package else parts[:-1]
+    if level - 1 > len(base) - 1:
+        raise ValueError(f"{module}: relative import beyond the top-level package")
+    base = base[:len(base) - (level - 1)]
+    return ".".join(base + ([target] if target else []))
+
+
+@lru_cache(maxsize=None)
+def _parse(path: Path, mtime_ns: int, size: int) -> tuple[ast.Module, str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    return tree, _canonical(tree)
+
+
+def _tree(path: Path) -> tuple[ast.Module, str]:
+    stat = path.stat()
+    return _parse(path, stat.st_mtime_ns, stat.st_size)
+
+
+def _canonical(tree: ast.Module) -> str:
+    """``ast.dump`` of ``tree`` without docstrings (modules, classes, functions)."""
+    tree = ast.parse(ast.unparse(tree))    # a private copy to strip
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant) \
+                    and isinstance(body[0].value.value, str):
+                node.body = body[1:] or [ast.Pass()]
+    return ast.dump(tree, annotate_fields=False)
+
+
+def _imports(module: str, path: Path, root: Path) -> list[str]:
+    """Modules of the same top-level package that ``module`` imports."""
+    top = module.split(".")[0]
+    tree, _ = _tree(path)
+    found: list[str] = []
+
+    def add(name: str) -> None:
+        if name.split(".")[0] == top and module_file(name, root) is not None:
+            found.append(name)
+
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                add(alias.name)
+        elif isinstance(node, ast.ImportFrom):
+            base = _resolve(module, _is_package(path), node.level, node.module)
+            if not base:
+                continue
+            if node.module is not None:     # ``from . import a`` names only ``a``
+                add(base)
+            for alias in node.names:        # ``from pkg import submodule``
+                if alias.name != "*":
+                    add(f"{base}.{alias.name}")
+    return found
+
+
+def _data_files(path: Path) -> tuple[str, ...]:
+    tree, _ = _tree(path)
+    for node in tree.body:
+        if isinstance(node, (ast.Assign, ast.AnnAssign)):
+            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+            if any(isinstance(t, ast.Name) and t.id == "__data_files__" for t in targets):
+                value = ast.literal_eval(node.value)
+                if not (isinstance(value, tuple) and all(isinstance(v, str) for v in value)):
+                    raise ValueError(f"{path}: __data_files__ must be a tuple of path strings")
+                return value
+    return ()
+
+
+def source_closure(*modules: str, root: Path | None = None) -> dict[str, Path]:
+    """Every module of the package that ``modules`` import, transitively: ``{name: file}``.
+
+    ``modules`` are dotted names of one top-level package; ``root`` is that package's
+    directory (by default where it is imported from).
+    """
+    if not modules:
+        raise ValueError("source_closure needs at least one module name")
+    tops = {m.split(".")[0] for m in modules}
+    if len(tops) != 1:
+        raise ValueError(f"modules {modules!r}: must all belong to one top-level package")
+    root = Path(root) if root is not None else package_root(tops.pop())
+    out: dict[str, Path] = {}
+    todo = list(modules)
+    while todo:
+        name = todo.pop()
+        if name in out:
+            continue
+        path = module_file(name, root)
+        if path is None:
+            raise ValueError(f"module {name!r}: no source file under {root}")
+        out[name] = path
+        todo.extend(_imports(name, path, root))
+    return dict(sorted(out.items()))
+
+
+def source_digest(*modules: str, root: Path | None = None, extra: tuple[str, ...] = ()) -> str:
+    """SHA-256 (hex) of the source closure of ``modules``, its data files and ``extra``.
+
+    ``extra`` strings (versions, layouts) join the digest as they are.
+    """
+    closure = source_closure(*modules, root=root)
+    top = next(iter(closure)).split(".")[0]
+    root = Path(root) if root is not None else package_root(top)
+    base = root if root.suffix != ".py" else root.parent
+    h = hashlib.sha256()
+    for name, path in closure.items():
+        h.update(f"module {name}\n".encode())
+        h.update(_tree(path)[1].encode())
+        for rel in _data_files(path):
+            data = base / rel
+            if not data.is_file():
+                raise ValueError(f"{path}: __data_files__ names {rel!r}, which is not a file "
+                                 f"under {base}")
+            h.update(f"\ndata {rel}\n".encode())
+            h.update(data.read_bytes())
+        h.update(b"\n")
+    for item in extra:
+        h.update(f"extra {item}\n".encode())
+    return h.hexdigest()
