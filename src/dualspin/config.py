@@ -31,6 +31,9 @@ __all__ = ["ConfigError", "load_config", "validate", "parameters_for", "initial_
            "divergence_bound", "case_slice", "slice_sha256", "STUDIES", "default_schema_path",
            "overrides", "setting", "lateral_wind", "UNSWEEPABLE"]
 
+#: Files read here, part of the source digest of every module that imports this one.
+__data_files__ = ("data/config.schema.yaml",)
+
 STUDIES = ("phase_trajectories", "equilibrium_branch", "eigenvalues", "calibration",
            "projection_sequence", "threshold", "hopf", "critical_trajectory")
 ANGLE_UNITS = {"deg": math.pi / 180.0, "rad": 1.0}
@@ -53,8 +56,9 @@ class ConfigError(ValueError):
 
 
 def default_schema_path() -> Path:
-    """``workflow/schemas/config.schema.yaml`` of the source checkout."""
-    return Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
+    """The configuration schema shipped with the package (``dualspin/data/config.schema.yaml``;
+    ``workflow/schemas/config.schema.yaml`` of a checkout links to it)."""
+    return Path(__file__).resolve().parent / "data" / "config.schema.yaml"
 
 
 def _key(path) -> str:

@@ -1,0 +1,357 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: dualspin configuration
+description: >
+  Feature points, model options, the initial state and the studies with their cases.
+  Ranges checked here are structural (types, signs, known keys); dualspin.config adds
+  finiteness checks, unit checks and cross-references, with messages that name the key.
+type: object
+additionalProperties: false
+required: [rocket, options, feature_points, initial_state, divergence_bound, studies]
+
+$defs:
+  provenance: {enum: [paper, fitted, assumed]}
+  quantity:
+    type: object
+    additionalProperties: false
+    required: [value, unit, provenance, source]
+    properties:
+      value: {type: number}
+      unit: {type: string}
+      provenance: {$ref: "#/$defs/provenance"}
+      source: {type: string}
+  positive_quantity:
+    allOf:
+      - $ref: "#/$defs/quantity"
+      - properties: {value: {exclusiveMinimum: 0}}
+  setting:   # a number with a unit but no provenance (study settings)
+    type: object
+    additionalProperties: false
+    required: [value, unit]
+    properties:
+      value: {type: number}
+      unit: {type: string}
+  positive_setting:
+    allOf:
+      - $ref: "#/$defs/setting"
+      - properties: {value: {exclusiveMinimum: 0}}
+  airframe_properties: &airframe
+    inertia_transverse: {$ref: "#/$defs/positive_quantity"}
+    inertia_axial: {$ref: "#/$defs/positive_quantity"}
+    mass: {$ref: "#/$defs/positive_quantity"}
+    length: {$ref: "#/$defs/positive_quantity"}
+    diameter: {$ref: "#/$defs/positive_quantity"}
+    canard_spin_momentum: {$ref: "#/$defs/quantity"}
+    canard_force: {$ref: "#/$defs/quantity"}
+    canard_moment: {$ref: "#/$defs/quantity"}
+    canard_roll: {$ref: "#/$defs/quantity"}
+    cm_alpha3: {$ref: "#/$defs/quantity"}
+    cm_q3: {$ref: "#/$defs/quantity"}
+  feature_point:
+    type: object
+    additionalProperties: false
+    required: [description, speed, spin_rate, cd, cl_alpha, density, cm_alpha, cm_q, cm_magnus]
+    properties:
+      description: {type: string}
+      speed: {$ref: "#/$defs/positive_quantity"}
+      spin_rate: {$ref: "#/$defs/quantity"}
+      cd: {$ref: "#/$defs/quantity"}
+      cl_alpha: {$ref: "#/$defs/quantity"}
+      density: {$ref: "#/$defs/positive_quantity"}
+      cm_alpha: {$ref: "#/$defs/quantity"}
+      cm_q: {$ref: "#/$defs/quantity"}
+      cm_magnus: {$ref: "#/$defs/quantity"}
+      <<: *airframe
+  wind_pair:
+    type: object
+    additionalProperties: false
+    required: [wy2, wz2]
+    properties:
+      wx2: {type: number}
+      wy2: {type: number}
+      wz2: {type: number}
+  case_name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_-]*$"}
+  figure_names:   # the figure(s) a case is drawn in
+    anyOf:
+      - {type: string}
+      - {type: array, minItems: 1, items: {type: string}}
+  nonnegative_setting:
+    allOf:
+      - $ref: "#/$defs/setting"
+      - properties: {value: {minimum: 0}}
+  model_field:
+    enum: [speed, spin_rate, cd, cl_alpha, density, inertia_transverse, inertia_axial, cm_alpha,
+           cm_q, cm_magnus, mass, length, diameter, cm_alpha3, cm_q3, canard_spin_momentum,
+           canard_force, canard_moment, canard_roll, wx2, wy2, wz2]
+  overrides:   # parameters of the feature point replaced for a whole case, {value, unit} each
+    type: object
+    propertyNames: {$ref: "#/$defs/model_field"}
+    additionalProperties: {$ref: "#/$defs/setting"}
+  sequence_sweep:
+    type: object
+    additionalProperties: false
+    required: [parameter, start, stop, step, refine, unit]
+    properties:
+      parameter: {$ref: "#/$defs/model_field"}
+      start: {type: number}
+      stop: {type: number}
+      step: {type: number, exclusiveMinimum: 0}
+      refine: {type: number, exclusiveMinimum: 0}
+      unit: {type: string}
+  threshold_sweep:
+    type: object
+    additionalProperties: false
+    required: [parameter, lower, upper, tolerance, unit]
+    properties:
+      parameter: {$ref: "#/$defs/model_field"}
+      lower: {type: number}
+      upper: {type: number}
+      tolerance: {type: number, exclusiveMinimum: 0}
+      unit: {type: string}
+
+properties:
+  rocket:
+    type: object
+    additionalProperties: false
+    required: [inertia_transverse, inertia_axial, mass, length, diameter]
+    properties: *airframe
+  options:
+    type: object
+    additionalProperties: false
+    required: [damping_length, lift_wind]
+    properties:
+      damping_length: {enum: [length, length_times_diameter]}
+      lift_wind: {enum: [axial, as_printed]}
+  feature_points:
+    type: object
+    minProperties: 1
+    propertyNames: {$ref: "#/$defs/case_name"}
+    additionalProperties: {$ref: "#/$defs/feature_point"}
+  initial_state:
+    type: object
+    additionalProperties: false
+    required: [delta1, delta2, omega_eta, omega_zeta]
+    properties:
+      delta1: {$ref: "#/$defs/quantity"}
+      delta2: {$ref: "#/$defs/quantity"}
+      omega_eta: {$ref: "#/$defs/quantity"}
+      omega_zeta: {$ref: "#/$defs/quantity"}
+  divergence_bound:
+    allOf:
+      - $ref: "#/$defs/positive_quantity"
+      - properties: {value: {maximum: 180}}
+  studies:
+    type: object
+    additionalProperties: false
+    properties:
+      phase_trajectories:
+        type: object
+        additionalProperties: false
+        required: [duration, sample_interval, cases]
+        properties:
+          duration: {$ref: "#/$defs/positive_setting"}
+          sample_interval: {$ref: "#/$defs/positive_setting"}
+          cases:
+            type: object
+            propertyNames: {$ref: "#/$defs/case_name"}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [feature_point, winds]
+              properties:
+                feature_point: {type: string}
+                winds: {type: array, minItems: 1, items: {$ref: "#/$defs/wind_pair"}}
+      equilibrium_branch:
+        type: object
+        additionalProperties: false
+        required: [cases]
+        properties:
+          cases:
+            type: object
+            propertyNames: {$ref: "#/$defs/case_name"}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [feature_point, component, max, step]
+              properties:
+                feature_point: {type: string}
+                component: {enum: [wy2, wz2]}
+                max: {$ref: "#/$defs/positive_setting"}
+                step: {$ref: "#/$defs/positive_setting"}
+                compare:   # a claim that the rocket turns less at another feature point
+                  type: object
+                  additionalProperties: false
+                  required: [feature_point, claim]
+                  properties:
+                    feature_point: {type: string}
+                    claim: {type: string}
+      eigenvalues:
+        type: object
+        additionalProperties: false
+        required: [cases]
+        properties:
+          cases:
+            type: object
+            propertyNames: {$ref: "#/$defs/case_name"}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [feature_point, wy2, wz2]
+              properties:
+                feature_point: {type: string}
+                wy2: {type: number}
+                wz2: {type: number}
+      calibration:
+        type: object
+        additionalProperties: false
+        required: [cases]
+        properties:
+          cases:
+            type: object
+            propertyNames: {$ref: "#/$defs/case_name"}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [fit, exclude, rounding, perturbations, seed]
+              properties:
+                fit:
+                  type: array
+                  minItems: 1
+                  uniqueItems: true
+                  items: {enum: [mass, length, diameter, canard_spin_momentum]}
+                checks:
+                  type: array
+                  items:
+                    type: object
+                    additionalProperties: false
+                    required: [free]
+                    properties:
+                      free: {enum: [mass, length, diameter, canard_spin_momentum, cm_magnus, cm_q, cm_alpha, cl_alpha]}
+                      feature_point: {type: string}
+                exclude: {type: array, items: {type: string}}
+                rounding: {type: number, exclusiveMinimum: 0}
+                perturbations: {type: integer, minimum: 0, maximum: 100000}
+                seed: {type: integer, minimum: 0}
+      projection_sequence:
+        type: object
+        additionalProperties: false
+        required: [duration, transient, sample_interval, settle_tolerance, cases]
+        properties:
+          duration: {$ref: "#/$defs/positive_setting"}
+          transient: {$ref: "#/$defs/nonnegative_setting"}
+          sample_interval: {$ref: "#/$defs/positive_setting"}
+          settle_tolerance: {$ref: "#/$defs/positive_setting"}
+          cases:
+            type: object
+            propertyNames: {$ref: "#/$defs/case_name"}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [feature_point, component, sweep]
+              properties:
+                feature_point: {type: string}
+                figure: {$ref: "#/$defs/figure_names"}
+                panel: {type: string}
+                component: {enum: [delta1, delta2]}
+                fixed: {$ref: "#/$defs/overrides"}
+                sweep: {$ref: "#/$defs/sequence_sweep"}
+                duration: {$ref: "#/$defs/positive_setting"}
+                transient: {$ref: "#/$defs/nonnegative_setting"}
+                sample_interval: {$ref: "#/$defs/positive_setting"}
+                claims:
+                  type: object
+                  additionalProperties: false
+                  properties:
+                    onset: {type: string}
+                    divergence: {type: string}
+                    no_divergence: {type: string}
+      threshold:
+        type: object
+        additionalProperties: false
+        required: [end_time, max_end_time, convergence, cases]
+        properties:
+          end_time: {$ref: "#/$defs/positive_setting"}
+          max_end_time: {$ref: "#/$defs/positive_setting"}
+          convergence: {type: number, exclusiveMinimum: 0, maximum: 1}
+          cases:
+            type: object
+            propertyNames: {$ref: "#/$defs/case_name"}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [feature_point, variants]
+              properties:
+                feature_point: {type: string}
+                figure: {type: string}
+                order_claim: {type: string}
+                variants:
+                  type: array
+                  minItems: 1
+                  items:
+                    type: object
+                    additionalProperties: false
+                    required: [claim, sweep]
+                    properties:
+                      claim: {type: string}
+                      panel: {type: string}
+                      fixed: {$ref: "#/$defs/overrides"}
+                      sweep: {$ref: "#/$defs/threshold_sweep"}
+      hopf:
+        type: object
+        additionalProperties: false
+        required: [branch, portrait_density, protocol_duration, protocol_transient,
+                   protocol_sample_interval, long_duration, cycle_steps, cases]
+        properties:
+          branch:
+            type: object
+            additionalProperties: false
+            required: [start, stop, step, unit]
+            properties:
+              start: {type: number, exclusiveMinimum: 0}
+              stop: {type: number, exclusiveMinimum: 0}
+              step: {type: number, exclusiveMinimum: 0}
+              unit: {type: string}
+          portrait_density: {$ref: "#/$defs/positive_setting"}
+          protocol_duration: {$ref: "#/$defs/positive_setting"}
+          protocol_transient: {$ref: "#/$defs/nonnegative_setting"}
+          protocol_sample_interval: {$ref: "#/$defs/positive_setting"}
+          long_duration: {$ref: "#/$defs/positive_setting"}
+          cycle_steps: {type: integer, minimum: 0, maximum: 10000}
+          cases:
+            type: object
+            propertyNames: {$ref: "#/$defs/case_name"}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [feature_point]
+              properties:
+                feature_point: {type: string}
+                fixed: {$ref: "#/$defs/overrides"}
+                cycle_steps: {type: integer, minimum: 0, maximum: 10000}
+                claims:
+                  type: object
+                  additionalProperties: false
+                  properties:
+                    hopf_point: {type: string}
+                    cycle_amplitude: {type: string}
+                    protocol_amplitude: {type: string}
+                    lyapunov: {type: string}
+                    fold: {type: string}
+                    wind_shift: {type: string}
+      critical_trajectory:
+        type: object
+        additionalProperties: false
+        required: [cases]
+        properties:
+          cases:
+            type: object
+            propertyNames: {$ref: "#/$defs/case_name"}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [feature_point, fixed, duration, sample_interval]
+              properties:
+                feature_point: {type: string}
+                figure: {type: string}
+                fixed: {$ref: "#/$defs/overrides"}
+                duration: {$ref: "#/$defs/positive_setting"}
+                sample_interval: {$ref: "#/$defs/positive_setting"}
