@@ -427,3 +427,19 @@ def slice_sha256(slice_: dict) -> str:
     """SHA-256 of a configuration slice in canonical JSON (sorted keys)."""
     text = json.dumps(slice_, sort_keys=True, separators=(",", ":"), allow_nan=False)
     return hashlib.sha256(text.encode()).hexdigest()
+
+
+def numeric_slice(slice_: dict) -> dict:
+    """``slice_`` without the strings that only document it: every ``provenance`` and
+    ``source`` of a value and the ``description`` of a feature point.
+
+    No study reads them, so this is what a job's result depends on: the workflow hands
+    it to the job, hashes it to decide a rerun, and the job records its
+    :func:`slice_sha256`.  An edit to a source text thus reruns no simulation.
+    """
+    if isinstance(slice_, dict):
+        return {k: numeric_slice(v) for k, v in slice_.items()
+                if k not in ("provenance", "source", "description")}
+    if isinstance(slice_, list):
+        return [numeric_slice(v) for v in slice_]
+    return slice_
