@@ -2,7 +2,7 @@
 
     dualspin validate-config config/config.yaml
     dualspin run STUDY CASE --config config/config.yaml --out results/STUDY/CASE.nc
-    dualspin run STUDY CASE --slice '<json>' --out ...        (what the rules use)
+    dualspin run STUDY CASE --slice SLICE.json --out ...      (what the rules use)
     dualspin reproduction --out results/reproduction.csv results/**/*.nc
     dualspin check-reproduction results/reproduction.csv [--strict]
     dualspin figure fig3|fig4 --out reports/figures/fig3 FILE.nc ...
@@ -40,7 +40,12 @@ TITLES = {
 
 def _load_slice(args) -> dict:
     if args.slice is not None:
-        slice_ = json.loads(args.slice)
+        # JSON text, or the path of a JSON file (what the workflow writes)
+        text = args.slice
+        if not text.lstrip().startswith("{"):
+            with open(text, encoding="utf-8") as fh:
+                text = fh.read()
+        slice_ = json.loads(text)
         if slice_.get("study", {}).get("name") != args.study or \
                 slice_["study"].get("case") != args.case:
             raise cfg.ConfigError(f"--slice is for {slice_.get('study', {}).get('name')!r}/"
@@ -161,7 +166,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("case")
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--config", help="YAML configuration file")
-    src.add_argument("--slice", help="configuration slice as JSON (from the workflow)")
+    src.add_argument("--slice", help="configuration slice: JSON text or a JSON file (from the workflow)")
     p.add_argument("--schema", help="JSON schema (default: workflow/schemas/config.schema.yaml)")
     p.add_argument("--out", required=True, help="NetCDF file to write")
     p.set_defaults(func=cmd_run)
