@@ -1,7 +1,10 @@
-"""Layer 4: files — NetCDF with units and provenance."""
+"""Layer 4: files — NetCDF with units and provenance, atomic writes, plain input errors."""
 
-from .netcdf import atomic_path, read_dataset, scalar_value, write_dataset
+from .atomic import atomic_path
+from .errors import DiskFullError, InputError, Interrupted
+from .netcdf import read_dataset, require_variables, scalar_value, source_of, write_dataset
 from .provenance import code_version, provenance_attrs
 
-__all__ = ["write_dataset", "read_dataset", "atomic_path", "scalar_value", "provenance_attrs",
-           "code_version"]
+__all__ = ["write_dataset", "read_dataset", "atomic_path", "scalar_value", "source_of",
+           "require_variables", "provenance_attrs", "code_version", "InputError",
+           "DiskFullError", "Interrupted"]
