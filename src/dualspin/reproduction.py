@@ -1,7 +1,11 @@
 """The reproduction table: every claim of the paper beside what the pipeline computed.
 
-Columns (PAPER.md): ``claim, paper, reproduced, unit, abs_diff, rel_diff, tolerance,
-verdict, note``, followed by ``expect`` and ``statement`` from the paper data file.
+Columns: ``claim, paper, reproduced, unit, abs_diff, rel_diff, tolerance, verdict,
+note``, followed by ``expect`` and ``statement`` from the paper data file
+(:data:`COLUMNS`).  :func:`read_table` reads the table back from its CSV file and
+raises :class:`~dualspin.io.InputError` naming the file when it is missing, empty,
+not CSV, lacks a column its reader needs, has a non-number in a numeric column or
+lists a claim twice.
 
 Verdicts:
 
@@ -14,19 +18,29 @@ Verdicts:
 
 from __future__ import annotations
 
+import os
 from collections.abc import Iterable
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
+from .io import InputError, require_variables, source_of
 from .paper import paper_claims
 
 __all__ = ["collect_claims", "reproduction_table", "failed_claims", "reference_failures",
-           "COLUMNS"]
+           "read_table", "COLUMNS", "TEXT_COLUMNS", "NUMBER_COLUMNS", "CHECK_COLUMNS",
+           "CLAIM_VARIABLES"]
 
 COLUMNS = ["claim", "paper", "reproduced", "unit", "abs_diff", "rel_diff", "tolerance",
            "verdict", "note", "expect", "statement"]
+#: Columns read as text (empty cells stay ''), and as numbers (empty cells are NaN).
+TEXT_COLUMNS = ("claim", "unit", "tolerance", "verdict", "note", "expect", "statement")
+NUMBER_COLUMNS = ("paper", "reproduced", "abs_diff", "rel_diff")
+#: What :func:`failed_claims`, :func:`reference_failures` and the check print need.
+CHECK_COLUMNS = ("claim", "paper", "reproduced", "tolerance", "verdict", "expect")
+#: Variables of a study Dataset with a ``claim`` dimension.
+CLAIM_VARIABLES = ("claim_value", "claim_unit", "claim_pass", "claim_note")
 
 
 def collect_claims(datasets: Iterable[xr.Dataset]) -> pd.DataFrame:
@@ -35,20 +49,24 @@ def collect_claims(datasets: Iterable[xr.Dataset]) -> pd.DataFrame:
     for ds in datasets:
         if "claim" not in ds.dims:
             continue
+        require_variables(ds, CLAIM_VARIABLES, "the reproduction table")
         frames.append(pd.DataFrame({
             "claim": [str(c) for c in ds["claim"].values],
             "reproduced": ds["claim_value"].values.astype(float),
             "unit": [str(u) for u in ds["claim_unit"].values],
             "passed": ds["claim_pass"].values.astype(float),
             "study_note": [str(n) for n in ds["claim_note"].values],
+            "source": source_of(ds),
         }))
     if not frames:
-        return pd.DataFrame(columns=["reproduced", "unit", "passed", "study_note"],
+        return pd.DataFrame(columns=["reproduced", "unit", "passed", "study_note", "source"],
                             index=pd.Index([], name="claim"))
     df = pd.concat(frames, ignore_index=True)
-    dup = df["claim"][df["claim"].duplicated()].tolist()
-    if dup:
-        raise ValueError(f"claims computed by more than one study: {dup}")
+    dup = df[df["claim"].duplicated(keep=False)]
+    if len(dup):
+        where = "; ".join(f"{c} in {', '.join(g['source'].replace('', 'a dataset'))}"
+                          for c, g in dup.groupby("claim", sort=False))
+        raise InputError(f"claims computed by more than one study output: {where}")
     return df.set_index("claim")
 
 
@@ -80,10 +98,16 @@ def reproduction_table(claims: pd.DataFrame, paper: pd.DataFrame | None = None) 
     """Join computed claims with the paper's (every paper claim gets a row)."""
     paper = paper_claims() if paper is None else paper
     shared = [c for c in claims.index if c in paper.index]
-    clash = [f"{c} ({claims.loc[c, 'unit']!r} computed, {paper.loc[c, 'unit']!r} in the paper file)"
+
+    def origin(c):
+        source = claims.loc[c, "source"] if "source" in claims.columns else ""
+        return f" by {source}" if source else ""
+
+    clash = [f"{c} ({claims.loc[c, 'unit']!r} computed{origin(c)}, {paper.loc[c, 'unit']!r} "
+             "in the paper file)"
              for c in shared if str(claims.loc[c, "unit"]) != str(paper.loc[c, "unit"])]
     if clash:
-        raise ValueError("claims computed in another unit than the paper's: " + "; ".join(clash))
+        raise InputError("claims computed in another unit than the paper's: " + "; ".join(clash))
     ids = list(paper.index) + [c for c in claims.index if c not in paper.index]
     rows = []
     for cid in ids:
@@ -138,3 +162,49 @@ def reference_failures(table: pd.DataFrame, reference: pd.DataFrame) -> list[str
             out.append(f"{cid}: reproduced {got:.6g}, reference {want:.6g} "
                        f"± {float(ref['tolerance']):g} {ref['unit']}")
     return out
+
+
+def read_table(path: str | os.PathLike, required: Iterable[str] = COLUMNS) -> pd.DataFrame:
+    """The reproduction table from its CSV file, checked for what its reader needs.
+
+    Text columns (:data:`TEXT_COLUMNS`) are read as strings, empty cells as ''; numeric
+    columns (:data:`NUMBER_COLUMNS`) as floats, empty cells as NaN.  ``required`` lists
+    the columns the caller uses, in the order they are reported when missing.  The
+    frame's ``attrs["source"]`` is ``path``.  Raises :class:`InputError` naming ``path``.
+    """
+    name = os.fspath(path)
+    try:
+        table = pd.read_csv(path, dtype={c: str for c in TEXT_COLUMNS}, keep_default_na=False,
+                            na_values={c: ["", "nan", "NaN"] for c in NUMBER_COLUMNS})
+    except FileNotFoundError:
+        raise InputError(f"{name}: no such file") from None
+    except IsADirectoryError:
+        raise InputError(f"{name}: is a directory, not a CSV file") from None
+    except PermissionError as exc:
+        raise InputError(f"{name}: cannot be read ({exc.strerror})") from None
+    except pd.errors.EmptyDataError:
+        raise InputError(f"{name}: the reproduction table is empty (no header line); "
+                         f"expected columns: {', '.join(COLUMNS)}") from None
+    except (pd.errors.ParserError, UnicodeDecodeError, ValueError) as exc:
+        reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise InputError(f"{name}: not a CSV reproduction table ({reason})") from None
+    missing = [c for c in required if c not in table.columns]
+    if missing:
+        raise InputError(f"{name}: the reproduction table lacks columns {', '.join(missing)}; "
+                         f"expected columns: {', '.join(COLUMNS)}")
+    for column in NUMBER_COLUMNS:
+        if column not in table.columns:
+            continue
+        numbers = pd.to_numeric(table[column], errors="coerce")
+        bad = numbers.isna() & table[column].notna()
+        if bad.any():
+            k = int(np.flatnonzero(bad.to_numpy())[0])
+            claim = f" (claim {table['claim'].iloc[k]})" if "claim" in table.columns else ""
+            raise InputError(f"{name}: column {column}, line {k + 2}{claim}: "
+                             f"{table[column].iloc[k]!r} is not a number")
+        table[column] = numbers.astype(float)
+    if "claim" in table.columns and table["claim"].duplicated().any():
+        twice = sorted(set(table.loc[table["claim"].duplicated(), "claim"]))
+        raise InputError(f"{name}: claim(s) listed more than once: {', '.join(twice)}")
+    table.attrs["source"] = name
+    return table

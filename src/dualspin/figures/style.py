@@ -18,7 +18,7 @@ import matplotlib
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from ..io import atomic_path
+from ..io import InputError, atomic_path, source_of
 
 __all__ = ["COLUMN_WIDTH", "PAGE_WIDTH", "OKABE_ITO", "REFERENCE_GREY", "RC", "styled",
            "new_figure", "panel_label", "save", "feature_point_key", "require_variables"]
@@ -109,11 +109,12 @@ def feature_point_key(name: str) -> tuple:
 
 
 def require_variables(ds, names: Iterable[str], who: str, label: str) -> None:
-    """Raise :class:`ValueError` naming what ``ds`` lacks among variables/attributes.
+    """Raise :class:`~dualspin.io.InputError` (a ValueError) naming what ``ds`` lacks
+    among variables/attributes.
 
     ``names`` lists variable or coordinate names; an entry ``"attrs:x"`` asks for the
-    attribute ``x``.  ``who`` (the figure function) and ``label`` (which input) go
-    into the message.
+    attribute ``x``.  The message opens with the file ``ds`` was read from (when it was
+    read from one); ``who`` (the figure function) and ``label`` (which input) follow.
     """
     missing = []
     for name in names:
@@ -123,4 +124,6 @@ def require_variables(ds, names: Iterable[str], who: str, label: str) -> None:
         elif name not in ds.variables:
             missing.append(name)
     if missing:
-        raise ValueError(f"{who}: {label} lacks {', '.join(missing)}")
+        source = source_of(ds)
+        raise InputError(f"{source + ': ' if source else ''}{who}: {label} lacks "
+                         f"{', '.join(missing)}")

@@ -19,7 +19,7 @@ import pandas as pd
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 
-from ..io import atomic_path
+from ..io import InputError, atomic_path
 from . import style
 from .phase import wind_label
 
@@ -36,12 +36,19 @@ CASE_MARKERS = ["o", "s", "D", "^", "v", "P", "h"]
 PANEL_SIZE = (style.PAGE_WIDTH / 2, 2.9)  # [inch]
 
 
-def parse_claim(claim: str) -> dict:
-    """Split ``eig.<fp>.<case>.mode<k>.<re|im>`` into fp, case, mode (int) and part."""
+def _where(reproduction: pd.DataFrame | None) -> str:
+    """``'<file>: '`` for a table read from a file (``attrs["source"]``), else ''."""
+    source = reproduction.attrs.get("source", "") if reproduction is not None else ""
+    return f"{source}: " if source else ""
+
+
+def parse_claim(claim: str, reproduction: pd.DataFrame | None = None) -> dict:
+    """Split ``eig.<fp>.<case>.mode<k>.<re|im>`` into fp, case, mode (int) and part;
+    :class:`~dualspin.io.InputError` (naming the table's file) if it is not of that form."""
     match = CLAIM_PATTERN.match(claim)
     if match is None:
-        raise ValueError(f"table3_comparison: claim id {claim!r} is not of the form "
-                         "eig.<fp>.<case>.mode<k>.<re|im>")
+        raise InputError(f"{_where(reproduction)}table3_comparison: claim id {claim!r} is "
+                         "not of the form eig.<fp>.<case>.mode<k>.<re|im>")
     return {**match.groupdict(), "mode": int(match["mode"])}
 
 
@@ -50,17 +57,22 @@ def eigenvalue_table(reproduction: pd.DataFrame) -> pd.DataFrame:
 
     Columns: case (``<fp>_<wind>``), mode, part (``re`` [1/s] or ``im`` [rad/s]), paper,
     reproduced, difference (reproduced − paper), tolerance, verdict.  An extra column
-    ``feature_point`` (upper case) is kept for the figure.
+    ``feature_point`` (upper case) is kept for the figure.  Errors are
+    :class:`~dualspin.io.InputError` and name the table's file, when it was read from one
+    (``reproduction.attrs["source"]``).
     """
+    where = _where(reproduction)
     missing = [c for c in REQUIRED_COLUMNS if c not in reproduction.columns]
     if missing:
-        raise ValueError(f"table3_comparison: reproduction lacks columns {', '.join(missing)}")
+        raise InputError(f"{where}table3_comparison: reproduction lacks columns "
+                         f"{', '.join(missing)}")
     claims = reproduction["claim"].astype(str)
     rows = reproduction[claims.str.startswith("eig.") & claims.str.endswith((".re", ".im"))]
     if rows.empty:
-        raise ValueError("table3_comparison: reproduction has no eigenvalue claims "
+        raise InputError(f"{where}table3_comparison: reproduction has no eigenvalue claims "
                          "(eig.<fp>.<case>.mode<k>.<re|im>)")
-    parsed = pd.DataFrame([parse_claim(c) for c in rows["claim"]], index=rows.index)
+    parsed = pd.DataFrame([parse_claim(c, reproduction) for c in rows["claim"]],
+                          index=rows.index)
     paper = rows["paper"].astype(float)
     reproduced = rows["reproduced"].astype(float)
     return pd.DataFrame({

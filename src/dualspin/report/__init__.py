@@ -43,7 +43,10 @@ def build_report(inputs: ReportInputs, generated: dt.datetime | None = None) -> 
 
 def write_report(out: str | os.PathLike, table: str | os.PathLike, figures=(), datasets=(),
                  config: dict | None = None) -> Path:
-    """Build the report from files and write it to ``out`` atomically; returns ``out``."""
+    """Build the report from files and write it to ``out`` atomically; returns ``out``.
+
+    A bad input raises :class:`~dualspin.io.InputError` naming the file, before anything
+    is written."""
     text = build_report(load_inputs(table, figures, datasets, config))
     with atomic_path(out) as tmp:
         tmp.write_text(text, encoding="utf-8")

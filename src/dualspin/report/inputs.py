@@ -2,7 +2,9 @@
 Datasets and the configuration, read and checked once.
 
 Every input but the table is optional: a run with few studies gives a report that
-says what is missing.  Errors name the file.
+says what is missing.  A bad input raises :class:`~dualspin.io.InputError` naming the
+file: a table lacking any of its columns (:data:`REQUIRED_COLUMNS`), a figure that is
+not a PNG image, an output that is not a readable NetCDF file.
 """
 
 from __future__ import annotations
@@ -18,16 +20,20 @@ import pandas as pd
 import xarray as xr
 
 from .. import config as cfg
-from ..io import read_dataset
+from .. import reproduction
+from ..io import InputError, read_dataset
 from ..paper import paper_claims
 from .markup import png_size
 
 __all__ = ["DatasetEntry", "ReportInputs", "load_inputs", "read_table", "created_time",
            "TEXT_COLUMNS", "NUMBER_COLUMNS"]
 
-TEXT_COLUMNS = ("claim", "unit", "tolerance", "verdict", "note", "expect", "statement")
-NUMBER_COLUMNS = ("paper", "reproduced", "abs_diff", "rel_diff")
-REQUIRED_COLUMNS = ("claim", "verdict")
+TEXT_COLUMNS = reproduction.TEXT_COLUMNS
+NUMBER_COLUMNS = reproduction.NUMBER_COLUMNS
+#: The report shows every column of the table: all are required (claim and verdict
+#: first, so that a table with neither says so first).
+REQUIRED_COLUMNS = ("claim", "verdict", *(c for c in reproduction.COLUMNS
+                                          if c not in ("claim", "verdict")))
 _STAMP = re.compile(r"^\s*(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")
 
 
@@ -73,21 +79,11 @@ class ReportInputs:
 
 def read_table(path: str | os.PathLike) -> pd.DataFrame:
     """The reproduction table (``results/reproduction.csv``) with the paper section of
-    every claim joined on (``section``, empty for claims the paper does not list)."""
-    try:
-        table = pd.read_csv(path, dtype={c: str for c in TEXT_COLUMNS}, keep_default_na=False,
-                            na_values={c: ["", "nan", "NaN"] for c in NUMBER_COLUMNS})
-    except pd.errors.EmptyDataError:
-        raise ValueError(f"{path}: the reproduction table is empty") from None
-    missing = [c for c in REQUIRED_COLUMNS if c not in table.columns]
-    if missing:
-        raise ValueError(f"{path}: the reproduction table lacks columns {', '.join(missing)}")
-    for column in TEXT_COLUMNS:
-        if column not in table.columns:
-            table[column] = ""
-    for column in NUMBER_COLUMNS:
-        table[column] = pd.to_numeric(table[column], errors="coerce") \
-            if column in table.columns else np.nan
+    every claim joined on (``section``, empty for claims the paper does not list).
+
+    Raises :class:`InputError` naming ``path`` if the table is missing, empty, not CSV
+    or lacks any of :data:`REQUIRED_COLUMNS`."""
+    table = reproduction.read_table(path, REQUIRED_COLUMNS)
     sections = paper_claims()["section"].astype(str)
     table["section"] = [sections.get(c, "") for c in table["claim"]]
     return table
@@ -119,30 +115,35 @@ def created_time(ds: xr.Dataset) -> dt.datetime | None:
 
 
 def _read_png(path: str | os.PathLike) -> bytes:
-    data = Path(path).read_bytes()
-    png_size(data, os.fspath(path))
+    """The bytes of a PNG figure; :class:`InputError` naming ``path`` if it is none."""
+    name = os.fspath(path)
+    try:
+        data = Path(path).read_bytes()
+    except FileNotFoundError:
+        raise InputError(f"{name}: no such file") from None
+    except OSError as exc:
+        raise InputError(f"{name}: cannot be read ({exc.strerror or exc})") from None
+    try:
+        png_size(data, name)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
     return data
 
 
 def load_inputs(table: str | os.PathLike, figures=(), datasets=(),
                 config: dict | None = None) -> ReportInputs:
     """Read the table, the PNG figures (named by file stem: ``fig6.png`` -> ``fig6``) and
-    the NetCDF outputs.  Raises FileNotFoundError or ValueError naming the bad file."""
+    the NetCDF outputs.  Raises :class:`InputError` naming the bad file."""
     images = {}
     for path in figures:
         name = Path(path).stem
         if name in images:
-            raise ValueError(f"{path}: a second figure named {name!r}")
+            raise InputError(f"{path}: a second figure named {name!r}")
         images[name] = _read_png(path)
     entries = []
     for path in datasets:
         path = Path(path)
-        try:
-            ds = read_dataset(path)
-        except (OSError, ValueError) as exc:
-            if isinstance(exc, FileNotFoundError):
-                raise
-            raise ValueError(f"{path}: not a readable NetCDF file ({exc})") from None
+        ds = read_dataset(path)
         entries.append(DatasetEntry(os.fspath(path), _study_of(path, ds),
                                     str(ds.attrs.get("case", path.stem)), ds))
     return ReportInputs(read_table(table), images, entries, config)
