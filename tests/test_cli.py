@@ -1,17 +1,87 @@
-"""The dualspin command: one case end to end, and clean errors."""
+"""The dualspin command: one case end to end, and clean errors.
+
+A user's mistake (a missing, empty, truncated or foreign input file, a table or a
+Dataset without what its reader needs, a bad configuration) is one paragraph on
+standard error that names the file, exit status 2, no traceback and no output file;
+a full disk is exit status 3; SIGTERM and SIGINT while writing leave no partial file.
+"""
 
 from __future__ import annotations
 
+import errno
 import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import pytest
+import xarray as xr
+import yaml
 
 from dualspin import config as cfg
 from dualspin.cli import main
-from dualspin.io import read_dataset
+from dualspin.io import read_dataset, write_dataset
+from dualspin.reproduction import collect_claims, reproduction_table
 
-CONFIG = str(Path(__file__).resolve().parents[1] / "config" / "config.yaml")
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = str(ROOT / "config" / "config.yaml")
+TINY_CONFIG = ROOT / "tests" / "data" / "tiny_config.yaml"
+
+
+def cli(argv: list[str], capsys) -> tuple[int, str]:
+    """Run ``dualspin argv`` expecting a failure; (exit status, standard error)."""
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    return info.value.code, capsys.readouterr().err
+
+
+def assert_one_paragraph(err: str, *parts: str) -> None:
+    """The error is a message containing ``parts``, not a traceback."""
+    assert "Traceback" not in err
+    assert err.startswith("dualspin ") and ": error: " in err, err
+    for part in parts:
+        assert part in err, (part, err)
+
+
+def _dataset(**variables) -> xr.Dataset:
+    data = {name: (dims, values, {"units": "1", "long_name": name})
+            for name, (dims, values) in variables.items()}
+    return xr.Dataset(data or {"x": ((), 1.0, {"units": "1", "long_name": "x"})})
+
+
+def _netcdf(path: Path, ds: xr.Dataset | None = None) -> Path:
+    """A well-formed dualspin NetCDF file (no claims unless ``ds`` has them)."""
+    ds = ds if ds is not None else _dataset(delta1=(("time",), np.linspace(0.0, 1.0, 4000)))
+    return write_dataset(ds, path, title="t", config_sha256="0" * 64, command="test")
+
+
+def _bad_netcdf(kind: str, folder: Path) -> Path:
+    """A file named .nc that is truncated, empty or plain text."""
+    path = folder / f"{kind}.nc"
+    if kind == "truncated":
+        good = _netcdf(folder / "good.nc")
+        data = good.read_bytes()
+        good.unlink()
+        path.write_bytes(data[:len(data) // 2])
+    elif kind == "empty":
+        path.write_bytes(b"")
+    else:
+        path.write_text("time,delta1\n0,1\n")
+    return path
+
+
+def _table(path: Path, drop: str | None = None) -> Path:
+    """A complete reproduction table (every paper claim, none computed), less ``drop``."""
+    table = reproduction_table(collect_claims([]))
+    if drop is not None:
+        table = table.drop(columns=drop)
+    table.to_csv(path, index=False)
+    return path
 
 
 def test_run_one_case_from_the_config(tmp_path):
@@ -25,16 +95,28 @@ def test_run_one_case_from_the_config(tmp_path):
 
 def test_unknown_case_is_a_one_line_error_and_writes_nothing(tmp_path, capsys):
     out = tmp_path / "x.nc"
-    assert main(["run", "eigenvalues", "nope", "--config", CONFIG, "--out", str(out)]) == 2
-    assert "case 'nope' of study 'eigenvalues'" in capsys.readouterr().err
+    code, err = cli(["run", "eigenvalues", "nope", "--config", CONFIG, "--out", str(out)], capsys)
+    assert code == 2 and "case 'nope' of study 'eigenvalues'" in err
     assert not out.exists() and not list(tmp_path.iterdir())
 
 
 def test_slice_must_match_the_job(tmp_path, capsys):
     s = cfg.case_slice(cfg.load_config(CONFIG), "eigenvalues", "fp2_wy40")
-    code = main(["run", "eigenvalues", "fp1_wy10", "--slice", json.dumps(s),
-                 "--out", str(tmp_path / "x.nc")])
-    assert code == 2 and "not 'eigenvalues'/'fp1_wy10'" in capsys.readouterr().err
+    code, err = cli(["run", "eigenvalues", "fp1_wy10", "--slice", json.dumps(s),
+                     "--out", str(tmp_path / "x.nc")], capsys)
+    assert code == 2 and "not 'eigenvalues'/'fp1_wy10'" in err
+
+
+def test_help_documents_the_exit_statuses(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["--help"])
+    assert info.value.code == 0
+    out = capsys.readouterr().out
+    assert "exit status:" in out
+    for code, meaning in (("0", "success"), ("1", "a check failed"), ("2", "a user error"),
+                          ("3", "disk full"), ("130, 143", "SIGINT or SIGTERM")):
+        line = next((ln for ln in out.splitlines() if ln.strip().startswith(code + " ")), "")
+        assert meaning in line, (code, out)
 
 
 def test_check_reproduction_fails_on_a_deviating_claim(tmp_path, capsys):
@@ -65,3 +147,168 @@ def test_check_reproduction_catches_a_moved_reference_result(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "REGRESSION: hopf.rho:" in err and err.count("REGRESSION") == 1
     assert main(["check-reproduction", "--no-reference", str(table)]) == 0
+
+
+# ------------------------------------------------------------------ NetCDF inputs
+
+@pytest.mark.parametrize("kind, reason", [
+    ("truncated", "a truncated or damaged NetCDF file (NetCDF: HDF error)"),
+    ("empty", "empty file, not a NetCDF file"),
+    ("text", "not a NetCDF file (NetCDF: Unknown file format)")])
+@pytest.mark.parametrize("command", [["reproduction"], ["figure", "fig3"]])
+def test_a_bad_netcdf_input_is_named_without_a_traceback(tmp_path, capsys, kind, reason, command):
+    bad = _bad_netcdf(kind, tmp_path)
+    out = tmp_path / "out" / "result"
+    code, err = cli([*command, "--out", str(out), str(bad)], capsys)
+    assert code == 2
+    assert_one_paragraph(err, f"{bad}: ", reason)
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_missing_netcdf_input_is_named(tmp_path, capsys):
+    code, err = cli(["reproduction", "--out", str(tmp_path / "r.csv"),
+                     str(tmp_path / "nope.nc")], capsys)
+    assert code == 2
+    assert_one_paragraph(err, f"{tmp_path / 'nope.nc'}: no such file")
+
+
+def test_a_dataset_without_the_claim_variables_is_named(tmp_path, capsys):
+    ds = _dataset(claim_value=(("claim",), [1.0]), claim_unit=(("claim",), ["1"]))
+    ds = ds.assign_coords(claim=("claim", ["eig.fp1.calm.mode1.re"],
+                                 {"units": "1", "long_name": "claim"}))
+    path = _netcdf(tmp_path / "claims.nc", ds)
+    code, err = cli(["reproduction", "--out", str(tmp_path / "r.csv"), str(path)], capsys)
+    assert code == 2
+    assert_one_paragraph(err, f"{path}: lacks variable(s) claim_pass, claim_note")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["claims.nc"]
+
+
+def test_a_dataset_without_what_a_figure_draws_is_named(tmp_path, capsys):
+    path = _netcdf(tmp_path / "other.nc")
+    code, err = cli(["figure", "fig3", "--out", str(tmp_path / "fig3"), str(path)], capsys)
+    assert code == 2
+    assert_one_paragraph(err, f"{path}: phase_portraits: dataset 0 lacks delta2")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["other.nc"]
+
+
+# ---------------------------------------------------------- the reproduction table
+
+TABLE_COMMANDS = {
+    "check-reproduction": lambda table, out: ["check-reproduction", str(table)],
+    "figure table3": lambda table, out: ["figure", "table3", "--out", str(out), str(table)],
+    "report": lambda table, out: ["report", "--out", str(out), "--table", str(table)],
+}
+
+
+@pytest.mark.parametrize("command", sorted(TABLE_COMMANDS))
+@pytest.mark.parametrize("column", ["reproduced", "verdict", "claim"])
+def test_a_table_missing_a_column_is_named(tmp_path, capsys, command, column):
+    table = _table(tmp_path / "reproduction.csv", drop=column)
+    out = tmp_path / "out" / "result"
+    code, err = cli(TABLE_COMMANDS[command](table, out), capsys)
+    assert code == 2
+    assert_one_paragraph(err, f"{table}: the reproduction table lacks columns {column}",
+                         "expected columns: claim, paper, reproduced, unit")
+    assert not (tmp_path / "out").exists()
+
+
+def test_report_without_the_reproduced_column_fails_and_writes_nothing(tmp_path, capsys):
+    out = tmp_path / "report.html"
+    assert main(["-q", "report", "--out", str(out), "--table",
+                 str(_table(tmp_path / "full.csv"))]) == 0 and out.exists()
+    out.unlink()
+    table = _table(tmp_path / "reproduction.csv", drop="reproduced")
+    code, err = cli(["report", "--out", str(out), "--table", str(table)], capsys)
+    assert code == 2
+    assert_one_paragraph(err, "dualspin report: error: ",
+                         f"{table}: the reproduction table lacks columns reproduced;")
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("content, reason", [
+    ("", "the reproduction table is empty"),
+    ("claim,paper,reproduced,tolerance,verdict,expect\na,1.0,one,±1,deviates,reproduce\n",
+     "column reproduced, line 2 (claim a): 'one' is not a number"),
+    ("claim,paper,reproduced,tolerance,verdict,expect\na,1,1,±1,reproduced,reproduce\n"
+     "a,1,1,±1,reproduced,reproduce\n", "claim(s) listed more than once: a"),
+])
+def test_check_reproduction_names_a_malformed_table(tmp_path, capsys, content, reason):
+    table = tmp_path / "reproduction.csv"
+    table.write_text(content, encoding="utf-8")
+    code, err = cli(["check-reproduction", str(table)], capsys)
+    assert code == 2
+    assert_one_paragraph(err, f"{table}: ", reason)
+
+
+def test_report_checks_the_configuration_json(tmp_path, capsys):
+    table = _table(tmp_path / "reproduction.csv")
+    out = tmp_path / "report.html"
+    good = json.dumps(yaml.safe_load(TINY_CONFIG.read_text()))
+    assert main(["-q", "report", "--out", str(out), "--table", str(table),
+                 "--config-json", good]) == 0
+    out.unlink()
+    code, err = cli(["report", "--out", str(out), "--table", str(table),
+                     "--config-json", "{feature_points: 1"], capsys)
+    assert code == 2
+    assert_one_paragraph(err, "--config-json: not valid JSON (")
+    bad = json.loads(good)
+    bad["rocket"]["mass"]["value"] = -1.0
+    code, err = cli(["report", "--out", str(out), "--table", str(table),
+                     "--config-json", json.dumps(bad)], capsys)
+    assert code == 2
+    assert_one_paragraph(err, "--config-json: invalid configuration", "rocket.mass")
+    assert not out.exists()
+
+
+# ------------------------------------------------------------------------ outputs
+
+@pytest.mark.parametrize("code", [errno.ENOSPC, errno.EDQUOT])
+def test_a_full_disk_says_so_and_leaves_no_partial_file(tmp_path, capsys, monkeypatch, code):
+    source = _netcdf(tmp_path / "in.nc")
+    out = tmp_path / "results" / "reproduction.csv"
+
+    def full(self, path, *args, **kwargs):
+        Path(path).write_text("claim,paper\n")         # a partial file, then no room
+        raise OSError(code, os.strerror(code))
+
+    monkeypatch.setattr(pd.DataFrame, "to_csv", full)
+    status, err = cli(["reproduction", "--out", str(out), str(source)], capsys)
+    assert status == 3
+    assert_one_paragraph(err, f"disk full while writing {out}: {os.strerror(code)}")
+    assert list(out.parent.iterdir()) == []
+
+
+#: A child process that runs ``dualspin reproduction`` with a writer that stalls after
+#: writing part of the table, so that a signal arrives mid-write.
+STALLING_WRITER = textwrap.dedent("""
+    import sys, time
+    from pathlib import Path
+    import pandas as pd
+    from dualspin.cli import main
+
+    def stall(self, path, *args, **kwargs):
+        Path(path).write_text("claim,paper\\n")
+        print("writing", flush=True)
+        time.sleep(60)
+
+    pd.DataFrame.to_csv = stall
+    main(["-q", "reproduction", "--out", sys.argv[1], sys.argv[2]])
+""")
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
+def test_a_signal_mid_write_exits_cleanly_and_leaves_no_part_file(tmp_path, signum):
+    source = _netcdf(tmp_path / "in.nc")
+    out = tmp_path / "results" / "reproduction.csv"
+    child = subprocess.Popen([sys.executable, "-c", STALLING_WRITER, str(out), str(source)],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert child.stdout.readline().strip() == "writing"
+        assert [p.suffix for p in out.parent.iterdir()] == [".part"]
+        child.send_signal(signum)
+        _, err = child.communicate(timeout=30)
+    finally:
+        child.kill()
+    assert child.returncode == 128 + signum, err
+    assert f"interrupted by {signal.Signals(signum).name}" in err and "Traceback" not in err
+    assert list(out.parent.iterdir()) == []

@@ -8,8 +8,29 @@
     dualspin figure fig3|fig4 --out reports/figures/fig3 FILE.nc ...
     dualspin figure table3 --out reports/table3 results/reproduction.csv
 
-Progress goes to standard error with timestamps; errors exit with status 2 and a
-one-line message, never a traceback, and leave no output file.
+Progress goes to standard error with timestamps.  A mistake in the input, the
+configuration or the arguments is one paragraph on standard error that names the file
+(or the key or the argument), the value and what is wrong, never a traceback, and no
+output file is left behind, whole or partial.
+
+Exit status
+-----------
+0
+    success.
+1
+    a check failed (``check-reproduction``: a claim deviates or is missing, a pinned
+    reference result moved).
+2
+    a user error: an input file that is missing, empty, truncated, not of its format or
+    lacks a variable or column its reader needs; an invalid configuration or argument.
+3
+    an output could not be written because the disk is full or the quota is spent.
+130, 143
+    interrupted by SIGINT or SIGTERM (128 + the signal number); a file being written
+    is removed.
+
+:func:`main` returns 0 on success and raises :class:`SystemExit` with one of the other
+codes, as :mod:`argparse` does for a malformed command line.
 """
 
 from __future__ import annotations
@@ -17,14 +38,28 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import signal
 import sys
 import time
 
 from . import __version__
 from . import config as cfg
+from .io.errors import DiskFullError, InputError, Interrupted
 from .model import ParameterError
 
 log = logging.getLogger("dualspin")
+
+#: Exit status of each outcome (see the module docstring).
+EXIT_OK, EXIT_CHECK_FAILED, EXIT_USER_ERROR, EXIT_DISK_FULL = 0, 1, 2, 3
+
+EPILOG = """exit status:
+  0         success
+  1         a check failed (check-reproduction)
+  2         a user error: an input file missing, empty, truncated, not of its format
+            or lacking a variable or column; an invalid configuration or argument
+  3         an output could not be written: disk full or quota exceeded
+  130, 143  interrupted by SIGINT or SIGTERM (128 + signal); no partial output is left
+"""
 
 TITLES = {
     "phase_trajectories": "Phase trajectories of the angular motion under steady wind (Fig. 3)",
@@ -85,13 +120,10 @@ def cmd_reproduction(args) -> None:
 
 
 def cmd_check(args) -> None:
-    import pandas as pd
-
     from .paper import reference_values
-    from .reproduction import failed_claims, reference_failures
+    from .reproduction import CHECK_COLUMNS, failed_claims, read_table, reference_failures
 
-    table = pd.read_csv(args.table, dtype={"expect": str, "note": str, "tolerance": str})
-    table = table.fillna({"expect": "", "note": "", "tolerance": ""})
+    table = read_table(args.table, CHECK_COLUMNS)
     bad = failed_claims(table, strict=args.strict)
     pending = table[table["verdict"] == "pending"]
     for _, row in table[table["expect"] == "reproduce"].iterrows():
@@ -109,21 +141,24 @@ def cmd_check(args) -> None:
         print(f"FAILED: {len(bad)} claim(s) expected to reproduce do not: "
               f"{', '.join(bad['claim'])}", file=sys.stderr)
     if len(bad) or moved:
-        raise SystemExit(1)
+        raise SystemExit(EXIT_CHECK_FAILED)
     computed = (table["expect"] == "reproduce") & (table["verdict"] != "pending")
     print(f"all {int(computed.sum())} computed claims expected to reproduce are within tolerance")
 
 
 def cmd_figure(args) -> None:
-    import pandas as pd
-
     from .figures import FIGURES
+    from .figures.table3 import REQUIRED_COLUMNS
     from .io import read_dataset
+    from .reproduction import read_table
 
     if args.name not in FIGURES:
         raise cfg.ConfigError(f"figure {args.name!r}: must be one of {sorted(FIGURES)}")
     if args.name == "table3":
-        FIGURES["table3"](pd.read_csv(args.inputs[0]), args.out)
+        if len(args.inputs) != 1:
+            raise InputError(f"figure table3: takes one input, the reproduction table (CSV); "
+                             f"got {len(args.inputs)}: {' '.join(args.inputs)}")
+        FIGURES["table3"](read_table(args.inputs[0], REQUIRED_COLUMNS), args.out)
     else:
         FIGURES[args.name]([read_dataset(p) for p in args.inputs], args.out)
     log.info("figure %s written to %s.*", args.name, args.out)
@@ -134,18 +169,26 @@ def cmd_report(args) -> None:
     from .report import write_report
 
     if args.config_json is not None:
-        config = json.loads(args.config_json)
+        config = _config_json(args.config_json, args.schema)
     elif args.config is not None:
         config = cfg.load_config(args.config, args.schema)
     else:
         config = None
-    try:
-        write_report(args.out, args.table, args.figures, args.datasets, config)
-    except ValueError as exc:           # a bad input file: one line naming it, no traceback
-        print(f"dualspin report: error: {exc}", file=sys.stderr)
-        raise SystemExit(2) from None
+    write_report(args.out, args.table, args.figures, args.datasets, config)
     log.info("report written to %s (%d figures, %d outputs)", args.out, len(args.figures),
              len(args.datasets))
+
+
+def _config_json(text: str, schema: str | None) -> dict:
+    """The configuration given as JSON text (``--config-json``), parsed and validated."""
+    try:
+        config = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise cfg.ConfigError(f"--config-json: not valid JSON ({exc})") from None
+    try:
+        return cfg.validate(config, schema)
+    except cfg.ConfigError as exc:
+        raise cfg.ConfigError(f"--config-json: {exc}") from None
 
 
 def cmd_validate(args) -> None:
@@ -156,7 +199,8 @@ def cmd_validate(args) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
-        prog="dualspin", description="Angular motion of dual-spin rockets in wind: studies, tables, figures.")
+        prog="dualspin", description="Angular motion of dual-spin rockets in wind: studies, tables, figures.",
+        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"dualspin {__version__}")
     parser.add_argument("-q", "--quiet", action="store_true", help="log warnings only")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -207,17 +251,39 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _fail(command: str, message: str, code: int) -> None:
+    """One paragraph on standard error, then exit with ``code``."""
+    print(f"dualspin {command}: error: {message}", file=sys.stderr)
+    raise SystemExit(code)
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line; 0 on success, else :class:`SystemExit` with the exit status.
+
+    The one place where the typed errors of the readers and writers become messages:
+    input and configuration errors exit 2, a full disk 3, a termination signal
+    128 + its number.  Any other exception is a bug and keeps its traceback.
+    """
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO,
                         format="%(asctime)s dualspin %(levelname)s %(message)s",
                         datefmt="%H:%M:%S", stream=sys.stderr)
     try:
         args.func(args)
-    except (cfg.ConfigError, ParameterError, FileNotFoundError, json.JSONDecodeError) as exc:
-        print(f"dualspin {args.command}: error: {exc}", file=sys.stderr)
-        return 2
-    return 0
+    except (InputError, cfg.ConfigError, ParameterError) as exc:
+        _fail(args.command, str(exc), EXIT_USER_ERROR)
+    except json.JSONDecodeError as exc:
+        _fail(args.command, f"not valid JSON ({exc})", EXIT_USER_ERROR)
+    except (FileNotFoundError, IsADirectoryError, NotADirectoryError, PermissionError) as exc:
+        where = f"{exc.filename}: " if exc.filename else ""
+        _fail(args.command, f"{where}{exc.strerror or exc}", EXIT_USER_ERROR)
+    except DiskFullError as exc:
+        _fail(args.command, str(exc), EXIT_DISK_FULL)
+    except Interrupted as exc:
+        _fail(args.command, f"{exc}; the file being written was removed", 128 + exc.signum)
+    except KeyboardInterrupt:
+        _fail(args.command, "interrupted", 128 + signal.SIGINT)
+    return EXIT_OK
 
 
 if __name__ == "__main__":  # pragma: no cover
