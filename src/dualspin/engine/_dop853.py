@@ -19,6 +19,25 @@ right-hand side is a direct, inlinable call.  Passing the ``@njit`` functions as
 dispatcher's address in the code, which it refuses to write to its on-disk cache;
 binding them as globals keeps the compiled driver cacheable across processes.
 
+The on-disk cache
+-----------------
+Only the driver is written to Numba's on-disk cache, under a name that carries
+:func:`driver_key`: a digest of the source closures (:mod:`dualspin.sources`) of
+every module defining a function compiled into it, of those functions' bytecode
+and frozen globals, and of the Python, NumPy, Numba and llvmlite versions.  A
+driver is thus loaded only if nothing it was built from has changed, however far
+away (reordering the fields of :mod:`dualspin.model.parameters` moves the slots
+the right-hand side reads); comments and docstrings do not cause a rebuild.
+
+The rule that keeps this true: **a kernel that is compiled into a driver — a
+right-hand side, a divergence or section function, any helper they call, the
+helpers below — is a plain** ``@njit`` **without** ``cache=True``.  The driver's
+cache entry holds their machine code; a callee with a cache of its own would,
+when the driver is rebuilt, be loaded from Numba's cache, which checks only the
+stamp of the callee's own file and so can hand back code built on stale
+constants.  Closures and functions without a source file give a driver compiled
+in every process (``disk_cached`` False).
+
 Per-step event handling (all on the dense output of the accepted step
 ``[t, t + h]``, ``θ = (τ − t)/h``):
 
@@ -34,15 +53,21 @@ from __future__ import annotations
 
 import hashlib
 import math
-import os
 import re
+import sys
 import types
+from pathlib import Path
 
+import llvmlite
+import numba
 import numpy as np
 from numba import njit, prange
+from numba.core.dispatcher import Dispatcher
 from scipy.integrate._ivp import dop853_coefficients as _coefficients
 
-__all__ = ["STATUS_OK", "STATUS_DIVERGED", "STATUS_FAILED", "build_driver"]
+from ..sources import module_file, source_digest
+
+__all__ = ["STATUS_OK", "STATUS_DIVERGED", "STATUS_FAILED", "build_driver", "driver_key"]
 
 # -- Butcher tableau (compile-time constants) ----------------------------------------------
 N_STAGES = int(_coefficients.N_STAGES)                        # 12 stages of the 8th-order step
@@ -79,7 +104,7 @@ _stages = _step = _dense = _initial_step = _event_value = _locate = _integrate_o
 
 
 # -- system-independent kernels ------------------------------------------------------------
-@njit(cache=True)
+@njit
 def _all_finite(x):
     for i in range(x.size):
         if not math.isfinite(x[i]):
@@ -87,13 +112,13 @@ def _all_finite(x):
     return True
 
 
-@njit(cache=True)
+@njit
 def _ulp(t):
     """``nextafter(t, +inf) − t`` for ``t ≥ 0``: SciPy's ``min_step`` is ten of these."""
     return np.nextafter(t, np.inf) - t
 
 
-@njit(cache=True)
+@njit
 def _crosses(s_old, s_new, direction):
     """Sign change of the section function over a step, in ``direction`` (+1, −1, 0 both)."""
     up = s_old < 0.0 and s_new >= 0.0
@@ -101,7 +126,7 @@ def _crosses(s_old, s_new, direction):
     return (up and direction >= 0) or (down and direction <= 0)
 
 
-@njit(cache=True)
+@njit
 def _copy(src, dst):
     # An explicit loop: slice assignment expands to far more IR (broadcast checks)
     # in a function compiled once per system.
@@ -109,7 +134,7 @@ def _copy(src, dst):
         dst[i] = src[i]
 
 
-@njit(cache=True)
+@njit
 def _error_norm(K, h, y, y_new, rtol, atol):
     r"""DOP853's combined error estimate (HNW I, §II.10).
 
@@ -138,7 +163,7 @@ def _error_norm(K, h, y, y_new, rtol, atol):
     return abs(h) * err5 / math.sqrt((err5 + 0.01 * err3) * n)
 
 
-@njit(cache=True)
+@njit
 def _dense_eval(theta, y_old, F, out):
     """Evaluate the 7th-order interpolant at ``θ = (τ − t_old)/h`` into ``out``.
 
@@ -503,55 +528,167 @@ _TEMPLATES = {
 }
 
 
-@njit(cache=True)
+@njit
 def _never_diverges(x, p):
     return -1.0
 
 
-@njit(cache=True)
+@njit
 def _no_section(x, p):
     return 1.0
 
 
-def _fingerprint(function) -> str | None:
-    """A string that changes whenever the compiled code of ``function`` may change.
+def _module_root(name: str, file: Path) -> Path:
+    """Directory of the top-level package of module ``name`` loaded from ``file``.
 
-    Numba freezes globals into the machine code, so besides the bytecode the
-    stamp (mtime, size) of the defining file is included, as Numba's own cache
-    does.  Returns None when no such guarantee is possible — closures (their
-    captured values are constants we cannot see) or functions without a source
-    file — and the driver is then compiled without the on-disk cache.
+    The file itself for a module outside any package (a script, a test file).
     """
-    py = getattr(function, "py_func", None)
-    if py is None or py.__closure__:
+    depth = name.count(".")
+    if file.name == "__init__.py":
+        return file.parents[depth]
+    return file if depth == 0 else file.parents[depth - 1]
+
+
+def _code_text(code: types.CodeType, doc: str | None = None) -> list[str]:
+    """Bytecode, names and constants of ``code`` and of the code objects nested in it.
+
+    A function's docstring ``doc`` (its first constant) is left out.
+    """
+    out = [f"code {code.co_name} {code.co_code.hex()} {' '.join(code.co_names)}"]
+    for k, const in enumerate(code.co_consts):
+        if k == 0 and const is doc:
+            continue
+        if isinstance(const, types.CodeType):
+            out.extend(_code_text(const))
+        elif isinstance(const, frozenset):          # its repr's order varies with the hash seed
+            out.append(f"const frozenset {sorted(map(repr, const))}")
+        else:
+            out.append(f"const {const!r}")
+    return out
+
+
+def _names(code: types.CodeType) -> set[str]:
+    names = set(code.co_names)
+    for const in code.co_consts:
+        if isinstance(const, types.CodeType):
+            names |= _names(const)
+    return names
+
+
+def _frozen(value) -> str | None:
+    """Text of a global that Numba freezes into the machine code; None for anything else."""
+    if isinstance(value, np.ndarray):
+        data = hashlib.sha256(np.ascontiguousarray(value).tobytes()).hexdigest()
+        return f"array {value.dtype.str} {value.shape} {data}"
+    if isinstance(value, (bool, int, float, complex, str, bytes, np.generic)) or value is None:
+        return repr(value)
+    if isinstance(value, tuple):
+        items = [_frozen(v) for v in value]
+        return None if None in items else "(" + ", ".join(items) + ")"
+    return None
+
+
+def _kernel_code(functions) -> tuple[dict[Path, set[str]], list[str]] | None:
+    """The modules and the code of ``functions`` and of every ``@njit`` function they call.
+
+    Follows the globals each function names (``f`` or ``module.f``) to the
+    dispatchers it calls.  Returns ``({top-level package dir: {module, ...}}, texts)``
+    with the bytecode of each function and the values of the globals it freezes, or
+    None when the code cannot be tied to a source file: a closure, a function made
+    outside a file (``exec``, an interactive session) or one whose module's file on
+    disk is not the file it was compiled from.
+    """
+    todo = list(functions)
+    seen: set = set()
+    modules: dict[Path, set[str]] = {}
+    texts: list[str] = []
+    while todo:
+        fn = todo.pop(0)
+        fn = getattr(fn, "py_func", fn)
+        if fn in seen:
+            continue
+        seen.add(fn)
+        if fn.__closure__:
+            return None
+        name = fn.__module__ or ""
+        file = getattr(sys.modules.get(name), "__file__", None)
+        if not name or file is None:
+            return None
+        file = Path(file).resolve()
+        root = _module_root(name, file)
+        found = module_file(name, root)
+        if (Path(fn.__code__.co_filename).resolve() != file or found is None
+                or found.resolve() != file):
+            return None
+        modules.setdefault(root, set()).add(name)
+        texts.append(f"function {name}.{fn.__qualname__}")
+        texts.extend(_code_text(fn.__code__, fn.__doc__))
+        names = _names(fn.__code__)
+        for gname in sorted(names & fn.__globals__.keys()):
+            value = fn.__globals__[gname]
+            found_in = [(gname, value)]
+            if isinstance(value, types.ModuleType):
+                found_in = [(f"{gname}.{attr}", vars(value)[attr])
+                            for attr in sorted(names & vars(value).keys())]
+            for label, item in found_in:
+                if isinstance(item, Dispatcher):
+                    texts.append(f"calls {label}")
+                    todo.append(item)
+                elif (text := _frozen(item)) is not None:
+                    texts.append(f"global {label} = {text}")
+    return modules, texts
+
+
+def driver_key(rhs, divergence=None, section=None) -> str | None:
+    """SHA-256 (hex) of everything the compiled driver of one system depends on.
+
+    That is: the source closure (:func:`dualspin.sources.source_digest`) of every
+    module defining a function compiled into the driver — the system's ``rhs``,
+    ``divergence`` and ``section``, every ``@njit`` function they call, this module's
+    templates and helpers — so a change in any module those import (the parameter
+    slots that :mod:`dualspin.model.parameters` fixes, say) counts; the bytecode of
+    those functions and the values of the globals Numba freezes into them (slot
+    indices, the Butcher tableau); which events are watched; and the Python, NumPy,
+    Numba and llvmlite versions.  Comments, docstrings and formatting do not count.
+    None when no such key can be given (see :func:`_kernel_code`): the driver is then
+    not cached on disk.
+    """
+    div = _never_diverges if divergence is None else divergence
+    sec = _no_section if section is None else section
+    code = _kernel_code([rhs, div, sec, *_TEMPLATES.values(), _driver_template])
+    if code is None:
         return None
-    code = py.__code__
+    modules, texts = code
+    parts = [f"python {sys.version}", f"numpy {np.__version__}",
+             f"numba {numba.__version__}", f"llvmlite {llvmlite.__version__}",
+             f"divergence {divergence is not None} section {section is not None}"]
     try:
-        stat = os.stat(code.co_filename)
-    except OSError:
-        return None
-    return "|".join([py.__module__ or "", py.__qualname__, code.co_filename,
-                     str(stat.st_mtime_ns), str(stat.st_size), code.co_code.hex(),
-                     repr(code.co_consts)])
+        for root in sorted(modules):
+            names = sorted(modules[root])
+            parts.append(f"closure {' '.join(names)} {source_digest(*names, root=root)}")
+    except (OSError, SyntaxError, UnicodeDecodeError):
+        return None                      # the source on disk is unreadable: do not cache
+    parts.extend(texts)
+    return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
 
 def build_driver(rhs, divergence=None, section=None):
-    """Compile (or load from Numba's cache) the batch driver for one system.
+    """Compile (or load from Numba's on-disk cache) the batch driver for one system.
 
     Returns ``(driver, disk_cached)``.  The compiled copy's qualified name carries
-    a hash of the three functions' fingerprints, so every system gets its own
-    cache file and a changed right-hand side is never served stale code.  Changes
-    in ``@njit`` helpers *called by* the right-hand side from another file are
-    not seen (a limitation shared with Numba's own cache).
+    :func:`driver_key`, so a driver is loaded from the cache only if nothing it
+    depends on has changed since it was written, and every system has its own
+    cache entry.  Without a key (``disk_cached`` False) the driver is compiled in
+    every process.  Compilation is lazy: it happens at the first call.
     """
     div = _never_diverges if divergence is None else divergence
     sec = _no_section if section is None else section
     namespace = dict(globals())
     namespace.update(_RHS=rhs, _DIV=div, _SEC=sec, _HAS_DIV=divergence is not None,
                      _HAS_SEC=section is not None)
-    prints = [_fingerprint(fn) for fn in (rhs, div, sec)]
-    disk_cached = all(fp is not None for fp in prints)
-    digest = hashlib.sha256("\n".join(map(str, prints)).encode()).hexdigest()[:16]
+    key = driver_key(rhs, divergence, section)
+    disk_cached = key is not None
+    digest = key[:24] if key is not None else "uncached"
     label = re.sub(r"\W", "_", getattr(rhs, "__name__", "rhs"))[:40]
     for name, template in _TEMPLATES.items():
         fn = types.FunctionType(template.__code__, namespace, name)

@@ -60,8 +60,13 @@ Compilation
 The driver is specialised to the system's functions (they are inlined) and
 compiled at the first call for that system; it is then kept for the process and
 written to Numba's on-disk cache, so a new process loads it instead of
-compiling (see :func:`dualspin.engine._dop853.build_driver` for when that cache
-is bypassed).
+compiling.  The cache entry is named by a digest of everything the driver is
+built from — the source closures of the modules defining the system's functions
+and the ``@njit`` functions they call, their frozen globals, the Python, NumPy,
+Numba and llvmlite versions (:func:`dualspin.engine._dop853.driver_key`) — so it
+is never stale.  Hence the rule for the kernels of a system: plain ``@njit``,
+no ``cache=True`` of their own (the module docstring of
+:mod:`dualspin.engine._dop853` says why).  Closures are never cached on disk.
 
 References
 ----------

@@ -3,7 +3,9 @@ r"""Classical systems with known bifurcations, used to test that the engine is g
 Each system comes twice: as NumPy callables for :class:`~dualspin.engine.System`
 (``rhs(x, p)``, ``jacobian(x, p)`` with ``p`` a dict of named parameters) and as
 compiled kernels for batched integration (``rhs(x, p, out)`` with ``p`` a float64
-vector ordered as ``PARAMETERS``).
+vector ordered as ``PARAMETERS``).  The kernels are plain ``@njit``, without a cache
+of their own: the integration driver they are compiled into is cached under a key of
+their source (see :mod:`dualspin.engine._dop853`).
 
 Lorenz (1963), parameters σ, r, b:
 
@@ -79,7 +81,7 @@ def brusselator_jacobian(x, p) -> np.ndarray:
     return J
 
 
-@njit(cache=True)
+@njit
 def lorenz_rhs_compiled(x, p, out):
     """Compiled Lorenz right-hand side; ``p = (σ, r, b)``."""
     out[0] = p[0] * (x[1] - x[0])
@@ -87,7 +89,7 @@ def lorenz_rhs_compiled(x, p, out):
     out[2] = x[0] * x[1] - p[2] * x[2]
 
 
-@njit(cache=True)
+@njit
 def brusselator_rhs_compiled(x, p, out):
     """Compiled Brusselator right-hand side; ``p = (a, b)``."""
     out[0] = p[0] - (p[1] + 1.0) * x[0] + x[0] * x[0] * x[1]

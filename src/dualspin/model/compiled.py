@@ -1,14 +1,20 @@
 r"""The angular-motion right-hand side as a compiled kernel for batched integration.
 
-The equations are those of :mod:`dualspin.model.equations` (MODEL.md, eq. 17), written
-for one state at a time so that numba can compile them; the batched integrator of
-the engine calls :func:`rocket_rhs_compiled` once per stage per trajectory.
+The equations are those of :mod:`dualspin.model.equations` (``docs/model.md``, eq. 17),
+written for one state at a time so that numba can compile them; the batched integrator
+of the engine calls :func:`rocket_rhs_compiled` once per stage per trajectory.
 
 A parameter set travels as one float64 vector ordered as :data:`PARAMETER_NAMES`:
 the fields of :class:`~dualspin.model.RocketParameters` (SI units, see its table),
 then ``lift_wind_axial`` (1 for ``lift_wind = "axial"``, 0 for ``"as_printed"``)
 and ``divergence_bound`` [rad], the total angle of attack beyond which the motion
 counts as divergent (:func:`rocket_divergence_compiled` > 0).
+
+The kernels are plain ``@njit``, without a cache of their own: they are compiled into
+the integration driver, whose on-disk cache entry is keyed by the source of this module
+*and* of :mod:`~dualspin.model.parameters`, whose field order fixes the slot indices
+frozen below (see :mod:`dualspin.engine._dop853`).  Numba's own cache would check this
+file's stamp only.
 """
 
 from __future__ import annotations
@@ -54,12 +60,13 @@ _WX, _WY, _WZ, _AXIAL, _BOUND = (_I[k] for k in (
     "wx2", "wy2", "wz2", "lift_wind_axial", "divergence_bound"))
 
 
-@njit(cache=True)
+@njit
 def _total_angle(c1, s1, c2, s2):
+    """δ = arccos(cos δ1 cos δ2) [rad] from the cosines and sines, as atan2 (exact near 0)."""
     return math.atan2(math.sqrt(s1 * s1 + c1 * c1 * s2 * s2), c1 * c2)
 
 
-@njit(cache=True)
+@njit
 def rocket_rhs_compiled(x, p, out):
     """Write ``dx/dt`` of the state ``x = (δ1, δ2, ωη, ωζ)`` into ``out`` (eq. 17)."""
     c1, s1 = math.cos(x[0]), math.sin(x[0])
@@ -99,13 +106,13 @@ def rocket_rhs_compiled(x, p, out):
               + P * we - wz * we * t2 + K * vr2 * p[_CM] * cg)
 
 
-@njit(cache=True)
+@njit
 def rocket_divergence_compiled(x, p):
     """Total angle of attack minus the divergence bound [rad]; > 0 means divergent."""
     return _total_angle(math.cos(x[0]), math.sin(x[0]), math.cos(x[1]), math.sin(x[1])) - p[_BOUND]
 
 
-@njit(cache=True)
+@njit
 def rocket_delta1_rate_compiled(x, p):
     """dδ1/dt [rad/s]: crossed from positive to negative at the maxima of δ1.
 
@@ -119,7 +126,7 @@ def rocket_delta1_rate_compiled(x, p):
     return out[0]
 
 
-@njit(cache=True)
+@njit
 def rocket_delta2_rate_compiled(x, p):
     """dδ2/dt [rad/s]: the section of the δ2 sequences (maxima of δ2)."""
     out = np.empty(4)
