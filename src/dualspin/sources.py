@@ -12,14 +12,18 @@ Rules
   and imports inside functions all count; an import of another top-level package
   (NumPy, the standard library) does not: its version is recorded separately.
 * The package ``__init__`` files a module's import would execute only as a side
-  effect (its parents) are *not* part of its closure; a package imported by name
-  (``from ..model import X``) is, with everything its ``__init__`` imports.
+  effect (its parents) are *not* part of its closure: ``import pkg.a``,
+  ``from pkg import a`` and ``from . import a`` bring ``pkg.a`` alone when ``a`` is a
+  submodule.  A package whose own names are imported (``from ..model import X``,
+  ``from . import NAME``, ``from . import *``) is, with everything its ``__init__``
+  imports; so is a subpackage imported as a module (``from pkg import sub``).
 * A module may name data files it reads in a module-level tuple
   ``__data_files__ = ("data/x.csv", ...)``, paths relative to the top-level
   package directory; their bytes join the digest.
 * Each module enters the digest as its syntax tree with docstrings removed
   (:func:`ast.dump`), so comments, docstrings, blank lines and formatting do not
-  change it, while any change to what the code does does.
+  change it, while any change to what the code does does.  Files are read anew at
+  every call and parsed once per content, never trusted by their timestamps.
 
 The functions take a module's dotted name and find its file from the top-level
 package's directory, which is where ``root`` says (by default where the package is
@@ -31,7 +35,6 @@ from __future__ import annotations
 import ast
 import hashlib
 import importlib.util
-from functools import lru_cache
 from pathlib import Path
 
 __all__ = ["module_file", "source_closure", "source_digest", "package_root"]
@@ -56,11 +59,12 @@ def module_file(name: str, root: Path | None = None) -> Path | None:
     root = Path(root) if root is not None else package_root(top)
     if root.suffix == ".py":               # a top-level module, not a package
         return root if not rest else None
-    base = root.joinpath(*rest)
-    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
-        if candidate.is_file():
-            return candidate
-    return None
+    if not rest:
+        candidates = [root / "__init__.py"]
+    else:                                  # a package shadows a module of its name
+        base = root.joinpath(*rest)
+        candidates = [base / "__init__.py", base.parent / f"{base.name}.py"]
+    return next((c for c in candidates if c.is_file()), None)
 
 
 def _is_package(path: Path) -> bool:
@@ -79,15 +83,20 @@ def _resolve(module: str, is_package: bool, level: int, target: str | None) -> s
     return ".".join(base + ([target] if target else []))
 
 
-@lru_cache(maxsize=None)
-def _parse(path: Path, mtime_ns: int, size: int) -> tuple[ast.Module, str]:
-    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
-    return tree, _canonical(tree)
+# Parsed modules by the SHA-256 of their bytes: a file's stamp (mtime, size) may stay
+# the same across an edit (an edit of the same length within the clock's resolution, a
+# copy or an archive that restores stamps).
+_PARSED: dict[bytes, tuple[ast.Module, str]] = {}
 
 
 def _tree(path: Path) -> tuple[ast.Module, str]:
-    stat = path.stat()
-    return _parse(path, stat.st_mtime_ns, stat.st_size)
+    """Syntax tree of ``path`` and its canonical text (see :func:`_canonical`)."""
+    data = path.read_bytes()
+    key = hashlib.sha256(data).digest()
+    if key not in _PARSED:
+        tree = ast.parse(data.decode("utf-8"), filename=str(path))
+        _PARSED[key] = (tree, _canonical(tree))
+    return _PARSED[key]
 
 
 def _canonical(tree: ast.Module) -> str:
@@ -118,13 +127,14 @@ def _imports(module: str, path: Path, root: Path) -> list[str]:
                 add(alias.name)
         elif isinstance(node, ast.ImportFrom):
             base = _resolve(module, _is_package(path), node.level, node.module)
-            if not base:
+            if base.split(".")[0] != top:   # another top-level package
                 continue
-            if node.module is not None:     # ``from . import a`` names only ``a``
-                add(base)
-            for alias in node.names:        # ``from pkg import submodule``
-                if alias.name != "*":
-                    add(f"{base}.{alias.name}")
+            for alias in node.names:
+                sub = f"{base}.{alias.name}"
+                if alias.name != "*" and module_file(sub, root) is not None:
+                    add(sub)                # a submodule: ``base`` runs only as its parent
+                else:
+                    add(base)               # a name of ``base`` itself, or all of them
     return found
 
 
