@@ -139,6 +139,19 @@ properties:
     allOf:
       - $ref: "#/$defs/positive_quantity"
       - properties: {value: {maximum: 180}}
+  budget:   # limits on the cost estimated before any job runs (dualspin.cost); defaults below
+    type: object
+    additionalProperties: false
+    properties:
+      max_job_time:     # estimated wall time of one job
+        $ref: "#/$defs/positive_setting"
+        default: {value: 7200.0, unit: s}
+      max_total_time:   # estimated wall time of the whole configuration
+        $ref: "#/$defs/positive_setting"
+        default: {value: 43200.0, unit: s}
+      max_job_memory:   # estimated peak memory of one job, in GiB (2**30 bytes)
+        $ref: "#/$defs/positive_setting"
+        default: {value: 4.0, unit: GiB}
   studies:
     type: object
     additionalProperties: false
