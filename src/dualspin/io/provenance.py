@@ -18,11 +18,15 @@ __all__ = ["provenance_attrs", "package_versions", "git_commit", "code_version",
 DOI = "https://doi.org/10.3390/aerospace12080675"
 REFERENCE = ("Chen, J.; Wang, L.; Yang, Z. Wind-Induced Responses of Nonlinear Angular Motion "
              "for a Dual-Spin Rocket. Aerospace 2025, 12(8), 675. " + DOI)
-_PACKAGES = ("numpy", "scipy", "xarray", "pandas", "netCDF4", "matplotlib", "snakemake")
+_PACKAGES = ("numpy", "scipy", "numba", "llvmlite", "xarray", "pandas", "netCDF4", "matplotlib",
+             "snakemake")
 
 
 def package_versions() -> str:
-    """``name=version`` of the Python and the scientific packages in use."""
+    """``name=version`` of the Python and the scientific packages in use.
+
+    numba and llvmlite are among them: the integration kernels are their machine code.
+    """
     out = [f"python={sys.version.split()[0]}", f"dualspin={__version__}"]
     for name in _PACKAGES:
         with contextlib.suppress(metadata.PackageNotFoundError):
