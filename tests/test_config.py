@@ -126,3 +126,154 @@ def test_swept_length_is_refused(config, schema_path):
     bad = _broken(config, ("studies", "projection_sequence", "cases", "fp1_rho", "sweep"), sweep)
     with pytest.raises(cfg.ConfigError, match="sweep.parameter' = 'length': must be a field other"):
         cfg.validate(bad, schema_path)
+
+
+# -- inputs that must stop before any job -------------------------------------------------
+
+def _write_config_with(tmp_path, old: str, new: str):
+    """The repository configuration as a file with one line replaced."""
+    from conftest import CONFIG
+
+    text = CONFIG.read_text()
+    assert text.count(old) == 1
+    path = tmp_path / "config.yaml"
+    path.write_text(text.replace(old, new))
+    return path, text.splitlines().index(next(l for l in text.splitlines() if old in l)) + 1
+
+
+def test_duplicate_top_level_key_is_refused_with_both_lines(tmp_path, schema_path):
+    old = "divergence_bound: {value: 90.0"
+    path, line = _write_config_with(tmp_path, old, old.replace("90.0", "45.0") + ", unit: deg}\n"
+                                    + old)
+    with pytest.raises(cfg.ConfigError) as info:
+        cfg.load_config(path, schema_path)
+    msg = str(info.value)
+    assert f"{path}: key 'divergence_bound' appears twice (lines {line} and {line + 1})" in msg
+
+
+def test_duplicate_nested_key_is_refused_with_its_path(tmp_path, schema_path):
+    old = "    max_end_time: {value: 896.0, unit: s}"
+    path, line = _write_config_with(tmp_path, old, old + "\n    max_end_time: {value: 14.0, unit: s}")
+    with pytest.raises(cfg.ConfigError) as info:
+        cfg.load_config(path, schema_path)
+    assert (f"key 'studies.threshold.max_end_time' appears twice (lines {line} and {line + 1})"
+            in str(info.value))
+    # Inside a flow mapping, on one line: the columns tell the two apart.
+    old = "fp1_calm:     {feature_point: FP1, wy2: 0, wz2: 0}"
+    path, line = _write_config_with(tmp_path, old, old.replace("wz2: 0", "wz2: 0, wy2: 3"))
+    with pytest.raises(cfg.ConfigError,
+                       match=rf"key 'studies.eigenvalues.cases.fp1_calm.wy2' appears twice "
+                             rf"\(line {line}, columns \d+ and \d+\)"):
+        cfg.load_config(path, schema_path)
+
+
+def test_billion_point_sweep_is_refused_with_its_estimate_and_nothing_written(
+        config, schema_path, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    c = copy.deepcopy(config)
+    c["studies"]["projection_sequence"]["cases"]["fp1_rho"]["sweep"].update(step=1.1e-9,
+                                                                             refine=1e-10)
+    with pytest.raises(cfg.ConfigError) as info:
+        cfg.validate(c, schema_path)
+    msg = str(info.value)
+    assert "config key 'studies.projection_sequence.cases.fp1_rho': estimated wall time" in msg
+    assert "exceeds budget.max_job_time = 2 h" in msg
+    assert "estimated peak memory" in msg and "exceeds budget.max_job_memory = 4 GiB" in msg
+    assert "1e+09 trajectories, 7e+09 trajectory-seconds" in msg
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_budget_comes_from_the_config_with_its_unit(config, schema_path):
+    from dualspin import cost
+
+    c = copy.deepcopy(config)
+    worst = max(cost.estimate(c).cases, key=lambda k: k.wall_time)
+    c["budget"] = {"max_job_time": {"value": worst.wall_time / 2, "unit": "s"}}
+    with pytest.raises(cfg.ConfigError, match=rf"config key '{worst.key}': estimated wall time"):
+        cfg.validate(c, schema_path)
+    c["budget"] = {"max_job_memory": {"value": 4.0, "unit": "GB"}}
+    with pytest.raises(cfg.ConfigError, match="'budget.max_job_memory.unit' = 'GB': must be 'GiB'"):
+        cfg.validate(c, schema_path)
+
+
+@pytest.mark.parametrize("path", ["config/config.yaml", "tests/data/tiny_config.yaml"])
+def test_repository_configs_pass_the_budget_with_margin(path, schema_path):
+    from conftest import ROOT
+
+    from dualspin import cost
+
+    c = cfg.load_config(ROOT / path, schema_path)
+    limit, estimate = cost.budget(c, schema_path), cost.estimate(c)
+    assert {k.study for k in estimate.cases} >= {"projection_sequence", "threshold", "hopf"}
+    assert max(k.wall_time for k in estimate.cases) < limit.max_job_time / 10
+    assert estimate.wall_time < limit.max_total_time / 10
+    assert estimate.memory < limit.max_job_memory / 100
+    assert "whole configuration" in str(estimate)
+
+
+def test_estimate_bounds_what_the_studies_integrate(schema_path, monkeypatch):
+    """The trajectories and simulated time counted are at least what the studies run."""
+    from conftest import ROOT
+
+    from dualspin import cost
+    from dualspin.engine import batch, sequences, thresholds
+    from dualspin.studies import STUDY_FUNCTIONS
+
+    c = cfg.load_config(ROOT / "tests/data/tiny_config.yaml", schema_path)
+    estimates = {(k.study, k.case): k for k in cost.estimate(c).cases}
+    runs = []
+
+    def counting(system, params, x0, t_end, **kw):
+        sol = batch.integrate_batch(system, params, x0, t_end, **kw)
+        runs.append((sol.final_time.size, sol.final_time.size * t_end, sol.samples.shape[1]))
+        return sol
+
+    for module in (sequences, thresholds):
+        monkeypatch.setattr(module, "integrate_batch", counting)
+    for study in ("projection_sequence", "threshold"):
+        for case in c["studies"][study]["cases"]:
+            runs.clear()
+            STUDY_FUNCTIONS[study](cfg.case_slice(c, study, case))
+            est = estimates[(study, case)]
+            assert runs
+            assert sum(r[0] for r in runs) <= est.trajectories
+            assert sum(r[1] for r in runs) <= est.trajectory_seconds * (1 + 1e-12)
+            assert sum(r[0] * r[2] for r in runs) <= est.samples
+
+
+@pytest.mark.parametrize("value, unit, allowed", [(200.0, "deg", "(-90, 90) deg"),
+                                                  (-90.0, "deg", "(-90, 90) deg"),
+                                                  (1.6, "rad", "(-1.5708, 1.5708) rad")])
+def test_initial_angle_outside_the_model_is_refused(config, schema_path, value, unit, allowed):
+    c = _broken(config, ("initial_state", "delta1"), {"value": value, "unit": unit,
+                                                       "provenance": "assumed", "source": "test"})
+    with pytest.raises(cfg.ConfigError) as info:
+        cfg.validate(c, schema_path)
+    assert (f"config key 'initial_state.delta1.value' = {value!r} {unit}: must be in {allowed}"
+            in str(info.value))
+    assert "divides by cos delta1" in str(info.value)
+
+
+def test_initial_state_beyond_the_divergence_bound_is_refused(config, schema_path):
+    c = _broken(config, ("divergence_bound", "value"), 1.0)
+    with pytest.raises(cfg.ConfigError, match=r"'initial_state' = \(delta1 -1.0 deg, delta2 1.0 deg\)"
+                                              r": the total angle of attack .* = 1.41\d* deg must "
+                                              r"be < divergence_bound \(1 deg\)"):
+        cfg.validate(c, schema_path)
+
+
+def test_case_parameters_outside_the_model_are_refused(config, schema_path):
+    c = copy.deepcopy(config)
+    c["studies"]["projection_sequence"]["cases"]["fp2_mz2_wy60"]["sweep"].update(
+        parameter="wx2", start=0.0, stop=400.0, step=10.0, refine=1.0, unit="m s-1")
+    c["studies"]["critical_trajectory"]["cases"]["fp2_mz2_22p7"]["fixed"]["cm_alpha3"]["value"] = -1.0
+    c["studies"]["hopf"]["cases"]["fp1_rho"]["fixed"] = {"mass": {"value": -4.0, "unit": "kg"}}
+    with pytest.raises(cfg.ConfigError) as info:
+        cfg.validate(c, schema_path)
+    msg = str(info.value)
+    assert ("'studies.projection_sequence.cases.fp2_mz2_wy60.sweep.stop' = 400.0 (case "
+            "'fp2_mz2_wy60'): parameter 'wx2' = 400.0: must be < speed (328.8 m/s)") in msg
+    assert "'studies.projection_sequence.cases.fp2_mz2_wy60.sweep.start'" not in msg
+    assert ("'studies.critical_trajectory.cases.fp2_mz2_22p7.fixed.cm_alpha3' = -1.0: must be > 0"
+            in msg)
+    assert "parameter 'mass' = -4.0: must be a finite number > 0 [kg]" in msg

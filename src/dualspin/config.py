@@ -1,12 +1,21 @@
 """Reading, validating and slicing the YAML configuration.
 
-A run's configuration is checked in two passes before any job starts:
+A run's configuration is checked before any job starts:
 
+0. :func:`load_config` reads the YAML file strictly: a key given twice in one
+   mapping, at any depth, is an error naming the key path, both lines and the file
+   (:mod:`dualspin.strict_yaml`);
 1. the JSON schema (``workflow/schemas/config.schema.yaml``): types, known keys,
    signs of strictly positive quantities, allowed option values;
 2. :func:`validate`: every number finite, every unit the one the key expects,
-   every case's feature point defined, and every feature point's parameter set
-   accepted by :class:`~dualspin.model.RocketParameters`.
+   every case's feature point defined, every feature point's parameter set and every
+   case's (with its ``fixed`` overrides, each wind, both ends of its sweep) accepted by
+   :class:`~dualspin.model.RocketParameters`, and the initial state inside the model's
+   range: eq. 17 divides by cos δ1 and cos δ2, so |δ1|, |δ2| < 90°, and the total
+   angle of attack arccos(cos δ1 cos δ2) must be below ``divergence_bound``;
+3. the cost of every case estimated from the configuration (:mod:`dualspin.cost`)
+   against the ``budget`` block (defaults in the schema): trajectory-seconds, wall
+   time and peak memory per job, wall time of the whole configuration.
 
 Errors are :class:`ConfigError` with a message naming the key path, the value and
 the allowed range.  A *slice* (:func:`case_slice`) is the self-contained part of the
@@ -26,6 +35,7 @@ import numpy as np
 import yaml
 
 from .model import FIELD_SPECS, ParameterError, RocketParameters
+from .strict_yaml import DuplicateKeyError, read_yaml
 
 __all__ = ["ConfigError", "load_config", "validate", "parameters_for", "initial_state",
            "divergence_bound", "case_slice", "slice_sha256", "STUDIES", "default_schema_path",
@@ -49,6 +59,8 @@ SETTING_UNITS = {"duration": "s", "sample_interval": "s", "max": "m s-1", "step"
                  "transient": "s", "settle_tolerance": "deg", "end_time": "s", "max_end_time": "s",
                  "portrait_density": "kg m-3", "protocol_duration": "s", "protocol_transient": "s", "protocol_sample_interval": "s",
                  "long_duration": "s"}
+#: Units of the ``budget`` keys (see :mod:`dualspin.cost`).
+BUDGET_UNITS = {"max_job_time": "s", "max_total_time": "s", "max_job_memory": "GiB"}
 
 
 class ConfigError(ValueError):
@@ -97,7 +109,7 @@ def _leaves(err):
 def _schema_errors(config: dict, schema_path: Path) -> list[str]:
     import jsonschema
 
-    schema = yaml.safe_load(Path(schema_path).read_text())
+    schema = read_yaml(schema_path)
     validator = jsonschema.Draft202012Validator(schema)
     errors = []
     for err in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))):
@@ -138,6 +150,8 @@ def _unit_errors(config: dict) -> list[str]:
                               f"must be one of {sorted(ANGLE_UNITS)}")
         else:
             expect(("initial_state", name), entry, want)
+    for key, entry in config.get("budget", {}).items():
+        expect(("budget", key), entry, BUDGET_UNITS[key])
     if config.get("divergence_bound", {}).get("unit") != "deg":
         errors.append(f"config key 'divergence_bound.unit' = "
                       f"{config.get('divergence_bound', {}).get('unit')!r}: must be 'deg'")
@@ -343,17 +357,123 @@ def validate(config: dict, schema_path: str | Path | None = None) -> dict:
                 parameters_for(config, fp)
             except ParameterError as exc:
                 errors.append(f"feature point '{fp}': {exc}")
+    if not errors:
+        errors += _initial_state_errors(config) + _case_parameter_errors(config)
+    if not errors:
+        errors += _budget_errors(config, schema_path)
     if errors:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(dict.fromkeys(errors)))
     return config
 
 
+def _budget_errors(config: dict, schema_path) -> list[str]:
+    """Cases whose estimated cost is over the configuration's budget (:mod:`dualspin.cost`).
+
+    The estimator is imported by name when called, on purpose outside the static import
+    closure of this module (:mod:`dualspin.sources`): it decides whether a run starts,
+    never what a job computes, so a change to it must not make finished jobs rerun.
+    """
+    import importlib
+
+    cost = importlib.import_module(f"{__package__}.cost")
+    return cost.budget_errors(config, schema_path)
+
+
+def _initial_state_errors(config: dict) -> list[str]:
+    """The initial state inside the model's range: |δ1|, |δ2| < 90° (eq. 17 divides by
+    cos δ1 and cos δ2) and the total angle of attack below ``divergence_bound``."""
+    errors = []
+    state = config["initial_state"]
+    x0 = initial_state(config)
+    for k, name in enumerate(("delta1", "delta2")):
+        unit = state[name]["unit"]
+        if not abs(x0[k]) < math.pi / 2:
+            limit = 90.0 if unit == "deg" else math.pi / 2
+            errors.append(f"config key 'initial_state.{name}.value' = {state[name]['value']!r} "
+                          f"{unit}: must be in (-{limit:.6g}, {limit:.6g}) {unit}; the model "
+                          f"(eq. 17) divides by cos {name}, which vanishes at +-90 deg")
+    if errors:
+        return errors
+    total = math.degrees(math.acos(math.cos(x0[0]) * math.cos(x0[1])))
+    bound = config["divergence_bound"]["value"]
+    if not total < bound:
+        errors.append(f"config key 'initial_state' = (delta1 {state['delta1']['value']!r} "
+                      f"{state['delta1']['unit']}, delta2 {state['delta2']['value']!r} "
+                      f"{state['delta2']['unit']}): the total angle of attack "
+                      f"arccos(cos delta1 cos delta2) = {total:.6g} deg must be < "
+                      f"divergence_bound ({bound:g} deg), or every trajectory diverges at t = 0")
+    return errors
+
+
+def _case_parts(study: str, block: dict, case: str, spec: dict) -> list[tuple[str, Any, dict]]:
+    """``(key, value, overrides)`` of every parameter set a case runs: its ``fixed`` block
+    with each wind, each variant, and each end of its sweep or branch (``key`` and
+    ``value`` name the setting that adds to the overrides, if one does)."""
+    fixed = overrides(spec.get("fixed"))
+    where = f"studies.{study}.cases.{case}"
+
+    def end(key: str, name: str, value, base: dict = fixed):
+        return (key, value, {**base, name: float(value)})
+
+    if study == "phase_trajectories":
+        return [(f"{where}.winds.{i}", w, {**fixed, **{k: float(v) for k, v in w.items()}})
+                for i, w in enumerate(spec["winds"])]
+    if study == "eigenvalues":
+        return [(where, None, {**fixed, "wy2": float(spec["wy2"]), "wz2": float(spec["wz2"])})]
+    if study == "equilibrium_branch":
+        return [end(f"{where}.max.value", spec["component"], spec["max"]["value"])]
+    if study == "projection_sequence":
+        sw = spec["sweep"]
+        return [end(f"{where}.sweep.{e}", sw["parameter"], sw[e]) for e in ("start", "stop")]
+    if study == "threshold":
+        return [end(f"{where}.variants.{i}.sweep.{e}", var["sweep"]["parameter"],
+                    var["sweep"][e], overrides(var.get("fixed")))
+                for i, var in enumerate(spec["variants"]) for e in ("lower", "upper")]
+    if study == "hopf":
+        return [end(f"studies.hopf.branch.{e}", "density", block["branch"][e])
+                for e in ("start", "stop")]
+    return [(f"{where}.fixed", None, fixed)]
+
+
+def _case_parameter_errors(config: dict) -> list[str]:
+    """Every parameter set a case runs accepted by :class:`RocketParameters`.
+
+    The model's constraints are each monotone in one field (positive fields, the
+    air-relative axial speed v − w_x2 > 0), so the ends of a sweep stand for all of it.
+    """
+    errors = []
+    for study, block in config["studies"].items():
+        for case, spec in block.get("cases", {}).items():
+            if "feature_point" not in spec:
+                continue
+            for key, value, fields in _case_parts(study, block, case, spec):
+                shown = f" = {value!r}" if value is not None else ""
+                try:
+                    p = parameters_for(config, spec["feature_point"], **fields)
+                except ParameterError as exc:
+                    errors.append(f"config key '{key}'{shown} (case '{case}'): {exc}")
+                    continue
+                if study == "critical_trajectory" and not (p.cm_alpha < 0 < p.cm_alpha3):
+                    errors.append(f"config key '{key}.cm_alpha3' = {p.cm_alpha3!r}: must be > 0 "
+                                  f"with cm_alpha < 0 (have {p.cm_alpha!r}) for delta_c = "
+                                  f"sqrt(-cm_alpha/cm_alpha3) to exist")
+    return errors
+
+
 def load_config(path: str | Path, schema_path: str | Path | None = None) -> dict:
-    """Read a YAML configuration file and :func:`validate` it."""
+    """Read a YAML configuration file and :func:`validate` it.
+
+    The file is read by :func:`dualspin.strict_yaml.read_yaml`: a key given twice in one
+    mapping is refused with the key path, the lines of both and the file.
+    """
     try:
-        config = yaml.safe_load(Path(path).read_text())
+        config = read_yaml(path)
+    except DuplicateKeyError as exc:
+        raise ConfigError(f"invalid configuration:\n  {exc}") from None
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot be read: {exc.strerror or exc}") from None
     return validate(config, schema_path)
 
 
