@@ -435,6 +435,12 @@ def hopf(inputs: ReportInputs) -> str:
         parts.append("<h3>What the analysis finds</h3><ul>" + "".join(
             f"<li>{esc(s)}</li>" for entry in entries for s in _hopf_sentences(entry)) + "</ul>")
         parts.append(_hopf_table(entries))
+        parts.append("<p>" + esc(
+            "l1 is Kuznetsov's first Lyapunov coefficient with the critical eigenvector q of "
+            "the Jacobian (A q = iω q) in the state units (rad, rad, rad/s, rad/s) scaled to "
+            "⟨q, q⟩ = q̄ᵀq = 1 with Re q ⊥ Im q and the adjoint p (Aᵀp = −iω p) to ⟨p, q⟩ = 1; "
+            "its magnitude scales with |q|² and so depends on that choice, its sign, which "
+            "decides the kind of bifurcation, does not.") + "</p>")
     else:
         parts.append(_notice("This run has no outputs of the hopf study, so the rigorous "
                              "analysis is not part of this report; the claims below stay "
