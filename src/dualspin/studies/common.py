@@ -1,9 +1,24 @@
-"""What every study shares: the rocket as an engine :class:`System`, and claim records.
+"""What every study shares: the rocket as an engine :class:`System`, claim records, and
+values the model cannot give turned into results.
 
 A study may report *claims*: numbers (or pass/fail checks) that the reproduction
 table compares with the paper.  They travel inside the study's Dataset as the
 variables ``claim_value``, ``claim_unit``, ``claim_pass`` and ``claim_note`` over
 the dimension ``claim`` (the claim ids of ``PAPER.md``).
+
+Not every configured input has an answer: an equilibrium Newton cannot reach from the
+origin, a branch lost at a fold, a threshold bracket that holds no change (its ends
+then NaN) used as the parameter of a further run.  None of these is an error of the
+program; the helpers below return NaN with a reason in words instead of raising, and
+each study stores the reason beside the value (:func:`reason_variable`):
+
+* :func:`integrate_finite` integrates the rows whose parameter vector and initial
+  state are finite; the others come back NaN with status :data:`NOT_INTEGRATED`;
+* :func:`find_equilibrium` is Newton's method that reports a failure (no
+  convergence, a singular Jacobian, a non-finite iterate or guess) as a NaN state;
+* :func:`follow_branch` is the continuation that keeps the branch up to where it is
+  lost and NaN beyond;
+* :func:`branch_eigenvalues` gives NaN eigenvalues where the Jacobian is not finite.
 """
 
 from __future__ import annotations
@@ -16,13 +31,17 @@ import xarray as xr
 
 from .. import config as cfg
 from ..engine import System
-from ..engine.batch import CompiledSystem
+from ..engine.batch import BatchSolution, CompiledSystem, integrate_batch
+from ..engine.equilibria import (ContinuationError, EquilibriumBranch, NewtonError,
+                                 continue_equilibrium, newton_equilibrium)
+from ..engine.stability import sorted_eigenvalues
 from ..model import STATE_NAMES, RocketParameters, jacobian, rhs, total_angle_of_attack
 from ..model.compiled import PARAMETER_NAMES, rocket_divergence_compiled, rocket_rhs_compiled
 
 __all__ = ["rocket_system", "rocket_compiled_system", "ClaimSet", "wind_tag",
            "parameters_from_slice", "case_parameters", "sign_combinations", "parameter_grid",
-           "attrs"]
+           "attrs", "NOT_INTEGRATED", "integrate_finite", "Equilibrium", "find_equilibrium",
+           "follow_branch", "branch_eigenvalues", "reason_variable"]
 
 DEG = 180.0 / math.pi
 
@@ -125,3 +144,154 @@ class ClaimSet:
             },
             coords=coords,
         )
+
+
+# -- values the model cannot give, as results -----------------------------------------------
+
+#: Status of a trajectory that was not integrated because its parameter vector or initial
+#: state is not finite (after the integrator's 0 reached the end, 1 diverged, 2 failed).
+NOT_INTEGRATED = 3
+
+
+def _first_nonfinite(row: np.ndarray, names: tuple[str, ...]) -> str:
+    k = int(np.argmax(~np.isfinite(row)))
+    return f"{names[k] if k < len(names) else k} = {float(row[k])!r}"
+
+
+def integrate_finite(system: CompiledSystem, params, x0, t_end: float, *, why: str = "",
+                     **options) -> tuple[BatchSolution, np.ndarray]:
+    """:func:`~dualspin.engine.batch.integrate_batch` over the rows that can be integrated.
+
+    A row whose parameter vector (N, m) or initial state (N, n) holds a NaN or an
+    infinity (a threshold the search could not bracket, used as a parameter) is not
+    integrated: its samples, saved states, final state and times are NaN, its status
+    :data:`NOT_INTEGRATED`, its step counts 0.  Returns the solution over all N rows
+    and (N,) reasons: ``""`` for a row integrated, else ``why`` and the first
+    non-finite entry, e.g. ``"no threshold: cm_alpha3 = nan"``.
+    """
+    p = np.atleast_2d(np.asarray(params, dtype=float))
+    x = np.atleast_2d(np.asarray(x0, dtype=float))
+    n_rows = max(p.shape[0], x.shape[0])
+    if p.shape[0] == 1:
+        p = np.broadcast_to(p, (n_rows, p.shape[1]))
+    if x.shape[0] == 1:
+        x = np.broadcast_to(x, (n_rows, x.shape[1]))
+    if p.shape[0] != x.shape[0] or p.ndim != 2 or x.ndim != 2:
+        return integrate_batch(system, params, x0, t_end, **options), np.full(0, "", object)
+    good_p, good_x = np.all(np.isfinite(p), axis=1), np.all(np.isfinite(x), axis=1)
+    good = good_p & good_x
+    reasons = np.full(n_rows, "", dtype=object)
+    prefix = f"{why}: " if why else ""
+    for k in np.flatnonzero(~good):
+        which = (_first_nonfinite(p[k], system.parameter_names) if not good_p[k]
+                 else "initial state " + _first_nonfinite(x[k], system.state_names))
+        reasons[k] = f"not integrated: {prefix}{which}"
+    sol = integrate_batch(system, np.ascontiguousarray(p[good]), np.ascontiguousarray(x[good]),
+                          t_end, **options)
+    if good.all():
+        return sol, reasons
+
+    def spread(values: np.ndarray, fill):
+        out = np.full((n_rows,) + values.shape[1:], fill, dtype=values.dtype)
+        out[good] = values
+        return out
+
+    full = BatchSolution(
+        sol.sample_time, spread(sol.samples, np.nan), sol.save_time, spread(sol.saved, np.nan),
+        spread(sol.final_time, np.nan), spread(sol.final_state, np.nan),
+        spread(sol.status, NOT_INTEGRATED), spread(sol.t_diverged, np.nan),
+        spread(sol.n_steps, 0), spread(sol.n_rejected, 0), spread(sol.crossing_time, np.nan),
+        spread(sol.crossing_state, np.nan), spread(sol.n_crossings, 0))
+    return full, reasons
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """An equilibrium found, or NaN with the reason it was not."""
+
+    state: np.ndarray     # (n,) [rad, rad, rad/s, rad/s]; NaN when not found
+    iterations: int       # Newton iterations; 0 when not found
+    reason: str           # "" when found
+
+    @property
+    def found(self) -> bool:
+        return not self.reason
+
+
+def find_equilibrium(system: System, p, guess, **newton_kw) -> Equilibrium:
+    """Newton's method from ``guess``; a failure is a result, not an exception.
+
+    No convergence, a singular Jacobian, a non-finite iterate, or a guess that is not
+    finite (an equilibrium lost before) give a NaN state and the reason.
+    """
+    x = np.asarray(guess, dtype=float)
+    nan = np.full(system.dimension, np.nan)
+    if x.shape != (system.dimension,) or not np.all(np.isfinite(x)):
+        return Equilibrium(nan, 0, f"no equilibrium: the guess {x.tolist()} is not "
+                                   f"{system.dimension} finite numbers")
+    try:
+        state, iterations = newton_equilibrium(system, p, x, **newton_kw)
+    except NewtonError as exc:
+        return Equilibrium(nan, 0, f"no equilibrium from the guess {x.tolist()}: {exc}")
+    return Equilibrium(state, int(iterations), "")
+
+
+def follow_branch(system: System, p, name: str, values, x0,
+                  **kw) -> tuple[EquilibriumBranch, np.ndarray]:
+    """:func:`~dualspin.engine.equilibria.continue_equilibrium`, kept up to where the
+    branch is lost (a fold, or no convergence at the first value) and NaN beyond.
+
+    Returns the branch at every one of ``values`` and (K,) reasons (``""`` where the
+    point was found).  Where nothing is lost the branch is ``continue_equilibrium``'s
+    own; after a loss the part found is followed again one step at a time to locate it.
+    """
+    values = np.asarray(values, dtype=float)
+    reasons = np.full(values.size, "", dtype=object)
+    try:
+        return continue_equilibrium(system, p, name, values, x0, **kw), reasons
+    except (ContinuationError, NewtonError) as exc:
+        first_error = str(exc)
+    states = np.full((values.size, system.dimension), np.nan)
+    iterations = np.zeros(values.size, dtype=int)
+    start = find_equilibrium(system, system.with_parameter(p, name, float(values[0])), x0,
+                             **{k: v for k, v in kw.items() if k != "min_step"})
+    lost = 0
+    if start.found:
+        states[0], iterations[0] = start.state, start.iterations
+        min_step = kw.get("min_step")
+        if min_step is None and values.size > 1:
+            min_step = 1e-6 * max(float(np.max(np.abs(np.diff(values)))), 1e-12)
+        for k in range(1, values.size):
+            try:
+                piece = continue_equilibrium(system, p, name, values[k - 1:k + 1], states[k - 1],
+                                             **{**kw, "min_step": min_step})
+            except (ContinuationError, NewtonError) as exc:
+                first_error = str(exc)
+                lost = k
+                break
+            states[k], iterations[k] = piece.state[-1], piece.iterations[-1]
+        else:
+            lost = values.size
+    else:
+        first_error = start.reason
+    reasons[lost:] = (f"equilibrium branch lost before {name} = {values[lost]:.10g}: "
+                      f"{first_error}") if lost < values.size else ""
+    return EquilibriumBranch(name, values, states, iterations), reasons
+
+
+def branch_eigenvalues(jac) -> np.ndarray:
+    """Eigenvalues of Jacobians (..., n, n) by decreasing imaginary part; NaN where the
+    Jacobian is not finite (a point of a branch that was not found)."""
+    jac = np.asarray(jac, dtype=float)
+    ok = np.all(np.isfinite(jac), axis=(-2, -1))
+    out = np.full(jac.shape[:-1], np.nan + 1j * np.nan, dtype=complex)
+    if np.any(ok):
+        out[ok] = sorted_eigenvalues(jac[ok])
+    return out
+
+
+def reason_variable(dims, reasons, long_name: str = "why the value is NaN "
+                    "(empty where it was computed)") -> tuple:
+    """A Dataset variable of reason strings over ``dims``."""
+    return (dims, np.asarray(reasons, dtype=object).astype(str).astype(object),
+            {"long_name": long_name, "units": "1"})
