@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import copy
+import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -12,7 +14,8 @@ from dualspin.paper import paper_claims
 from dualspin.reproduction import collect_claims, reproduction_table
 from dualspin.studies import (calibrate, equilibrium_branch, equilibrium_eigenvalues,
                               phase_trajectories)
-from dualspin.studies.calibration import _fit, _Model, sensitivity, table3_entries
+from dualspin.studies.calibration import (_fit, _fit_with_spread, _Model, sensitivity,
+                                          table3_entries)
 
 
 @pytest.fixture(scope="module")
@@ -63,33 +66,81 @@ def calibration(config):
     return calibrate(cfg.case_slice(config, "calibration", "table3"))
 
 
-def test_calibration_recovers_the_configured_mass_and_length(calibration, config):
+def test_regression_pin_configured_mass_and_length_are_the_fit(calibration, config):
+    """Regression pin: the configured m and l were copied from this fit, so agreement
+    only shows that configuration and fit have not drifted apart.  That the fit finds
+    the right values is tested on synthesised tables below."""
     for name in ("mass", "length"):
         fitted = float(calibration["fitted"].sel(parameter=name))
         sd = float(calibration["refit_sd"].sel(parameter=name))
         configured = config["rocket"][name]["value"]
         assert abs(fitted - configured) <= 3 * sd, (name, fitted, configured, sd)
-    # The rounding of Table 3 bounds the mass to a few tenths of a kilogram.
-    assert 0.02 < float(calibration["refit_sd"].sel(parameter="mass")) < 0.5
-    assert float(calibration["refit_sd"].sel(parameter="length")) < 0.005
 
 
-def test_calibration_checks_land_on_the_defaults(calibration):
+def test_regression_pin_identifiability_checks_land_on_the_configured_values(calibration):
+    """Regression pin: the configured FP1 Magnus coefficient was copied from its free fit
+    (the diameter is assumed); the three-parameter fit itself is tested below."""
     for check in calibration["check"].values:
         value = float(calibration["check_value"].sel(check=check))
         sd = float(calibration["check_refit_sd"].sel(check=check))
         assert abs(value - float(calibration["check_configured"].sel(check=check))) <= 3 * sd
 
 
-def test_calibration_residuals_cover_every_table3_number(calibration):
+def _used(spec, entries) -> np.ndarray:
+    return np.array([e.claim not in set(spec["exclude"]) for e in entries])
+
+
+def test_refit_spread_is_the_rounding_noise_carried_through_the_sensitivity(calibration, config):
+    """Errors uniform in ±r (variance r²/3) give the least-squares fit the covariance
+    (SᵀS)⁻¹ r²/3; the spread of the n perturbed refits must match it to their sampling
+    error (1/√(2n) on a standard deviation, 5 % for the configured 200; 20 % allowed)."""
+    s = cfg.case_slice(config, "calibration", "table3")
+    spec = s["study"]["spec"]
+    entries = table3_entries(s["feature_points"])
+    model = _Model(s, entries, [(name, None) for name in spec["fit"]])
+    S = sensitivity(model, calibration["fitted"].values)[_used(spec, entries)]
+    expected = np.sqrt(np.diag(np.linalg.inv(S.T @ S)) * spec["rounding"] ** 2 / 3.0)
+    np.testing.assert_allclose(calibration["refit_sd"].values, expected, rtol=0.2)
+
+
+@pytest.mark.parametrize("free, truth", [
+    ([("mass", None), ("length", None)], [40.0, 2.6]),
+    ([("mass", None), ("length", None), ("cm_magnus", "FP1")], [50.0, 3.1, -4.0]),
+])
+def test_calibration_recovers_known_parameters_from_a_synthesised_table3(config, free, truth):
+    """Table 3 computed from the model at chosen parameters away from the configured ones
+    and printed like the paper (rounded to the digit whose half-unit is ``rounding``):
+    the fit returns those parameters exactly from the unrounded table, and within the
+    spread that the rounding induces (3 sd of the perturbed refits) from the printed one."""
+    s = cfg.case_slice(config, "calibration", "table3")
+    spec = s["study"]["spec"]
+    entries = table3_entries(s["feature_points"])
+    model = _Model(s, entries, free)
+    truth, start = np.array(truth), 0.8 * model.default()
+    assert np.all(np.abs(truth / model.default() - 1.0) > 0.05)
+    exact = model.predict(truth)
+    decimals = round(-math.log10(2 * spec["rounding"]))
+    printed = [dataclasses.replace(e, value=float(np.round(v, decimals)))
+               for e, v in zip(entries, exact)]
+    used = _used(spec, entries)
+    np.testing.assert_allclose(_fit(model, exact, used, start), truth, rtol=1e-8)
+    best, refits = _fit_with_spread(model, printed, used, start, spec["rounding"],
+                                    spec["perturbations"], np.random.default_rng(spec["seed"]))
+    sd = refits.std(axis=0, ddof=1)
+    assert np.all(np.abs(best - truth) <= 3 * sd), (best, truth, sd)
+
+
+def test_calibration_residuals_cover_every_table3_number(calibration, config):
     paper = paper_claims()
     numeric = [c for c in paper.index if c.startswith("eig.") and c.endswith((".re", ".im"))
                and np.isfinite(paper.loc[c, "paper"])]
     assert sorted(calibration["entry"].values) == sorted(numeric)
     used = calibration["used_in_fit"].values == 1
-    assert np.all(np.abs(calibration["residual"].values[used]) < 0.03)
+    # Every fitted entry within the tolerance the paper file gives its claim.
+    tolerance = paper.loc[calibration["entry"].values, "tolerance"].values
+    assert np.all(np.abs(calibration["residual"].values[used]) <= tolerance[used])
     excluded = set(calibration["entry"].values[~used])
-    assert excluded == {"eig.fp1.wy10wz10.mode1.re", "eig.fp1.wy10wz10.mode1.im"}
+    assert excluded == set(config["studies"]["calibration"]["cases"]["table3"]["exclude"])
 
 
 def test_linearised_refits_agree_with_full_refits(config):
@@ -158,29 +209,51 @@ def test_static_moment_threshold_study_brackets_and_orders(config):
     s = _slice(config, "threshold", "mz2_wind60",
                settings={"max_end_time": {"value": 7.0, "unit": "s"}})
     ds = threshold_study(s)
+    tolerance = np.array([v["sweep"]["tolerance"] for v in s["study"]["spec"]["variants"]])
     lo, hi = ds["critical_lower"].values, ds["critical_upper"].values
-    assert np.all(hi - lo <= 0.005 + 1e-12) and np.all(lo < hi)
-    # Paper: 22.78 (wy2) and 18.66 (wz2); this model lands within 10 %.
-    np.testing.assert_allclose(ds["critical"].values, [22.78, 18.66], rtol=0.10)
+    assert np.all(hi - lo <= tolerance * (1 + 1e-12)) and np.all(lo < hi)
+    # Against the paper's values and tolerances (paper_claims.csv), even at a 7-s end time.
+    table = reproduction_table(collect_claims([ds])).set_index("claim")
+    assert set(table.loc[list(ds["claim_id"].values), "verdict"]) == {"reproduced"}
     assert ds["critical_by_sign"].shape == (2, 16)
     default = ds.attrs["default_sign_pattern"]
     k = list(ds["sign_pattern"].values).index(default)
+    # The default sign pattern is the configured state: the same motion, the same bracket.
     np.testing.assert_allclose(ds["critical_by_sign"].values[:, k], ds["critical"].values,
-                               atol=0.006)
+                               atol=1.2 * tolerance.max())
     order = ds.sel(claim="thr.mz2_wind60.wz_first")
     assert order["claim_pass"].item() == 1.0
 
 
 def test_sequence_study_finds_the_divergence_edge_of_its_threshold(config):
+    """The edge read from the refined sequence (the paper's method) against the threshold
+    bisected directly at the same parameters, initial state, end time and bound."""
+    from dualspin.engine.thresholds import critical_values
+    from dualspin.model.compiled import parameter_vector
     from dualspin.studies import projection_sequence_study
+    from dualspin.studies.common import case_parameters, rocket_compiled_system
 
     sweep = {"parameter": "cm_alpha3", "start": 18.0, "stop": 24.0, "step": 1.0, "refine": 0.05,
              "unit": "rad-3"}
-    ds = projection_sequence_study(_slice(config, "projection_sequence", "fp2_mz2_wy60",
-                                          spec={"sweep": sweep}))
+    s = _slice(config, "projection_sequence", "fp2_mz2_wy60", spec={"sweep": sweep})
+    ds = projection_sequence_study(s)
     assert ds["projection"].attrs["units"] == "deg"
     edge = ds.sel(claim="thr.mz2.wy60.sequence")["claim_value"].item()
-    assert 21.0 < edge < 22.0
+    # 1e-6 rad short of the bound: at 90° eq. 17 is singular, so a runaway motion stalls
+    # on the bound instead of crossing it (docs/protocols.md); stopping just short makes
+    # it a divergence stop whatever the integrator's rule for stalls.
+    pv = parameter_vector(case_parameters(s, s["study"]["spec"].get("fixed")),
+                          cfg.divergence_bound(s) - 1e-6)
+    duration = cfg.setting(s["study"]["settings"], s["study"]["spec"], "duration")
+    direct = critical_values(rocket_compiled_system(), pv, sweep["parameter"], sweep["start"],
+                             sweep["stop"], cfg.initial_state(s), duration,
+                             tolerance=sweep["refine"] / 10)
+    assert direct.bracketed[0]
+    assert abs(edge - direct.critical[0]) <= sweep["refine"]
+    into = ds["transition_to"].values == 2
+    assert into.sum() == 1
+    assert ds["transition_lower"].values[into][0] <= direct.upper[0]
+    assert direct.lower[0] <= ds["transition_upper"].values[into][0]
     assert set(np.unique(ds["status"].values)) <= {0, 1, 2}
     diverged = ds["status"].values == 2
     assert np.all(np.isnan(ds["projection"].values[diverged][:, -1]))
@@ -190,22 +263,31 @@ def test_sequence_study_finds_the_divergence_edge_of_its_threshold(config):
 def test_critical_trajectory_reports_delta_c_and_the_near_threshold_amplitude(config):
     from dualspin.studies import critical_trajectory
 
-    ds = critical_trajectory(cfg.case_slice(config, "critical_trajectory", "fp2_mz2_22p7"))
-    assert ds["delta_c"].item() == pytest.approx(np.degrees(np.sqrt(4.51 / 22.7)))
+    s = cfg.case_slice(config, "critical_trajectory", "fp2_mz2_22p7")
+    ds = critical_trajectory(s)
+    m_z0 = config["feature_points"][s["study"]["spec"]["feature_point"]]["cm_alpha"]["value"]
+    m_z2 = s["study"]["spec"]["fixed"]["cm_alpha3"]["value"]
+    assert ds["delta_c"].item() == pytest.approx(np.degrees(np.sqrt(-m_z0 / m_z2)))
+    assert ds["near_delta_c"].item() == pytest.approx(
+        np.degrees(np.sqrt(-m_z0 / ds["near_cm_alpha3"].item())))
+    # Near the threshold δm stays close to δc, within the paper file's tolerance.
     near = ds["near_delta_m"].item()
-    assert np.isfinite(near) and abs(near - ds["near_delta_c"].item()) < 2.0
+    tol = paper_claims().loc["delta_m.near_threshold"]
+    assert tol["tolerance_kind"] == "rel"
+    assert np.isfinite(near) and abs(near / ds["near_delta_c"].item() - 1) <= tol["tolerance"]
 
 
-def test_hopf_study_finds_the_subcritical_point_and_the_protocol_amplitude(config):
+def test_hopf_study_finds_a_subcritical_point_and_unstable_cycles(config):
+    """Qualitative results; the numbers (Hopf density, frequency, stability along the
+    branch, protocol amplitude) are checked independently in test_independent.py."""
     from dualspin.studies import hopf_study
 
     s = _slice(config, "hopf", "fp1_rho", spec={"cycle_steps": 3},
                settings={"branch": {"start": 0.5, "stop": 0.2, "step": 0.02, "unit": "kg m-3"},
                          "long_duration": {"value": 60.0, "unit": "s"}})
     ds = hopf_study(s)
-    assert ds["hopf_density"].item() == pytest.approx(0.28907, abs=1e-4)
-    assert ds.attrs["criticality"] == "subcritical"
-    eig = ds["eig_real"].values
-    assert np.nanmax(eig[ds["density"].values > 0.3]) < 0 < np.nanmax(eig[ds["density"].values < 0.28])
+    assert np.isfinite(ds["hopf_density"].item())
+    assert ds.attrs["criticality"] == "subcritical" and ds["first_lyapunov"].item() > 0
+    # Subcritical: the cycles born at the Hopf point are unstable.
     assert ds["cycle_stable"].size >= 2 and not ds["cycle_stable"].values.any()
-    assert ds["amplitude_protocol"].item() == pytest.approx(1.53, abs=0.05)
+    assert np.isfinite(ds["amplitude_protocol"].item())
