@@ -1,9 +1,17 @@
-"""Snakemake end to end on a tiny configuration, in a temporary directory."""
+"""Snakemake end to end on a tiny configuration, in a temporary directory.
+
+Every Snakemake run here imports a copy of the package taken when the module's tests
+start (``PYTHONPATH``), so that the code digests the rerun tests compare are those of
+one fixed tree, and a test may edit its own copy of a module.
+"""
 
 from __future__ import annotations
 
 import copy
+import json
 import os
+import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -13,27 +21,82 @@ import pandas as pd
 import pytest
 import yaml
 
+from dualspin import config as cfg
 from dualspin.io import read_dataset
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "tests" / "data" / "tiny_config.yaml"
+TINY_JOBS = {(study, case) for study, block in yaml.safe_load(TINY.read_text())["studies"].items()
+             for case in block["cases"]}
+#: What the tiny configuration draws: every figure and table rule it has cases for.
+TINY_FIGURE_RULES = {"fig3_phase_trajectories", "fig4_equilibrium_branches", "table3_comparison",
+                     "fig7_limit_cycle", "fig10_static_moment_sequences",
+                     "fig12_critical_trajectory", "hopf_analysis_figure"}
+#: What one changed result of eigenvalues/fp2_wy40 reruns: its job and what reads it.
+EIGENVALUE_RERUN = {"run_study": 1, "reproduction_table": 1, "table3_comparison": 1,
+                    "html_report": 1, "all": 1}
 
 pytestmark = pytest.mark.workflow
 
 
-def _snakemake(workdir: Path, configfile: Path, *extra: str) -> subprocess.CompletedProcess:
+def _snakemake(workdir: Path | None, configfile, *extra: str, package: Path | None = None,
+               cwd: Path | None = None) -> subprocess.CompletedProcess:
+    """Run Snakemake on the repository's Snakefile; ``configfile`` is one path or a list."""
     exe = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
-    cmd = [exe, "-s", str(ROOT / "Snakefile"), "--directory", str(workdir),
-           "--configfile", str(configfile), "--cores", "2", "--scheduler", "greedy", *extra]
+    cmd = [exe, "-s", str(ROOT / "Snakefile")]
+    if workdir is not None:
+        cmd += ["--directory", str(workdir)]
+    files = configfile if isinstance(configfile, list | tuple) else [configfile]
+    cmd += ["--configfile", *map(str, files)]       # one option: a repeated one replaces
+    cmd += ["--cores", "2", "--scheduler", "greedy", *extra]
     # The rules call the `dualspin` console script of this interpreter's environment.
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
+    if package is not None:
+        env["PYTHONPATH"] = str(package)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env, cwd=cwd)
+
+
+def _job_counts(out: str) -> dict[str, int]:
+    """``{rule: jobs}`` from Snakemake's job statistics table."""
+    counts = {}
+    for line in out.splitlines():
+        words = line.split()
+        if len(words) == 2 and words[1].isdigit() and not words[0].endswith(":") \
+                and words[0] != "total":
+            counts[words[0]] = int(words[1])
+    return counts
+
+
+def _shell_commands(out: str) -> list[str]:
+    return [line.removeprefix("Shell command: ") for line in out.splitlines()
+            if line.startswith("Shell command: ")]
+
+
+def _copy_run(run: Path, tmp_path: Path) -> Path:
+    """A copy of a finished run (outputs, slices, Snakemake's records, modification times)."""
+    return Path(shutil.copytree(run, tmp_path / "run", symlinks=True))
+
+
+def _edited_config(tmp_path: Path, edit) -> Path:
+    config = yaml.safe_load(TINY.read_text())
+    edit(config)
+    path = tmp_path / "edited.yaml"
+    path.write_text(yaml.safe_dump(config))
+    return path
 
 
 @pytest.fixture(scope="module")
-def tiny_run(tmp_path_factory):
+def package(tmp_path_factory):
+    base = tmp_path_factory.mktemp("package")
+    shutil.copytree(ROOT / "src" / "dualspin", base / "dualspin",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    return base
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory, package):
     workdir = tmp_path_factory.mktemp("tiny")
-    proc = _snakemake(workdir, TINY)
+    proc = _snakemake(workdir, TINY, package=package)
     assert proc.returncode == 0, proc.stderr[-4000:]
     return workdir
 
@@ -51,6 +114,18 @@ def test_every_job_writes_its_netcdf_with_provenance(tiny_run):
             assert "units" in var.attrs and "long_name" in var.attrs, (f.name, name)
 
 
+def test_each_job_reads_and_records_its_numeric_slice(tiny_run):
+    config = cfg.load_config(TINY)
+    for study, case in sorted(TINY_JOBS):
+        text = (tiny_run / "results" / "slices" / study / f"{case}.json").read_text()
+        slice_ = json.loads(text)
+        assert slice_ == cfg.numeric_slice(cfg.case_slice(config, study, case))
+        for word in ('"provenance"', '"source"', '"description"'):
+            assert word not in text, (study, case, word)
+        ds = read_dataset(tiny_run / "results" / study / f"{case}.nc")
+        assert ds.attrs["config_sha256"] == cfg.slice_sha256(slice_), (study, case)
+
+
 def test_reproduction_table_and_figures_are_made(tiny_run):
     table = pd.read_csv(tiny_run / "results" / "reproduction.csv")
     row = table.set_index("claim").loc["eig.fp2.wy40.mode1.im"]
@@ -61,25 +136,151 @@ def test_reproduction_table_and_figures_are_made(tiny_run):
         assert (tiny_run / name).stat().st_size > 0, name
 
 
-def test_nothing_reruns_when_nothing_changed(tiny_run):
-    proc = _snakemake(tiny_run, TINY, "-n")
+def test_nothing_reruns_when_nothing_changed(tiny_run, package):
+    proc = _snakemake(tiny_run, TINY, "-n", package=package)
     assert proc.returncode == 0
     assert "Nothing to be done" in proc.stdout + proc.stderr
 
 
-def test_config_change_reruns_only_the_affected_job(tiny_run, tmp_path):
-    config = yaml.safe_load(TINY.read_text())
-    config["studies"]["eigenvalues"]["cases"]["fp2_wy40"]["wz2"] = 1.0
-    changed = tmp_path / "changed.yaml"
-    changed.write_text(yaml.safe_dump(config))
-    proc = _snakemake(tiny_run, changed, "-n", "--quiet", "rules")
+def test_comments_rerun_nothing_and_code_reruns_only_its_jobs(tiny_run, package, tmp_path):
+    run = _copy_run(tiny_run, tmp_path)
+    edited = Path(shutil.copytree(package, tmp_path / "package"))
+    style = edited / "dualspin" / "figures" / "style.py"
+    text = style.read_text()
+    # Comments, blank lines and a docstring edit: the code is the same.
+    style.write_text("# Shared by every figure.\n\n" + text.replace('"""', '"""Figure style. ', 1)
+                     + "\n\n# The style ends here.\n")
+    proc = _snakemake(run, TINY, "-n", package=edited)
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout[-4000:]
+    # A change to what the code does: every figure reruns (they all use the style), no
+    # simulation, no reproduction table.
+    style.write_text(text + "\nCOLUMN_WIDTH = COLUMN_WIDTH + 0.5\n")
+    proc = _snakemake(run, TINY, "-n", "--quiet", "rules", package=edited)
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0, out
-    counts = {line.split()[0]: line.split()[1] for line in out.splitlines()
-              if len(line.split()) == 2 and line.split()[1].isdigit()}
-    assert counts.get("run_study") == "1", out          # only the edited case
-    assert "reproduction_table" in counts and "table3_comparison" in counts
-    assert "fig3_phase_trajectories" not in counts and "fig4_equilibrium_branches" not in counts
+    assert set(_job_counts(out)) == TINY_FIGURE_RULES | {"html_report", "all"}, out
+
+
+def test_source_texts_rerun_no_simulation(tiny_run, package, tmp_path):
+    def edit(config):
+        config["feature_points"]["FP2"]["density"]["source"] = "Table 1, rho at the apex"
+        config["feature_points"]["FP2"]["description"] = "apex of the trajectory"
+        config["rocket"]["mass"]["provenance"] = "assumed"
+        config["initial_state"]["delta1"]["source"] = "docs/model.md"
+
+    proc = _snakemake(_copy_run(tiny_run, tmp_path), _edited_config(tmp_path, edit), "-n",
+                      "--quiet", "rules", package=package)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out
+    # The report shows every value's provenance and source, so it alone is redone.
+    assert _job_counts(out) == {"html_report": 1, "all": 1}, out
+
+
+def test_a_number_edit_reruns_only_its_job(tiny_run, package, tmp_path):
+    def edit(config):
+        config["studies"]["eigenvalues"]["cases"]["fp2_wy40"]["wz2"] = 1.0
+
+    run, changed = _copy_run(tiny_run, tmp_path), _edited_config(tmp_path, edit)
+    proc = _snakemake(run, changed, "-n", "--quiet", "rules", package=package)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out
+    assert _job_counts(out) == EIGENVALUE_RERUN, out
+    # Run that job: only its slice file is rewritten, and its result records it.
+    slices = {p: p.stat().st_mtime_ns for p in (run / "results" / "slices").glob("*/*.json")}
+    target = "results/eigenvalues/fp2_wy40.nc"
+    proc = _snakemake(run, changed, target, package=package)
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    own = run / "results" / "slices" / "eigenvalues" / "fp2_wy40.json"
+    moved = {p for p, mtime in slices.items() if p.stat().st_mtime_ns != mtime}
+    assert moved == {own}
+    slice_ = json.loads(own.read_text())
+    assert slice_["study"]["spec"]["wz2"] == 1.0
+    assert read_dataset(run / target).attrs["config_sha256"] == cfg.slice_sha256(slice_)
+    proc = _snakemake(run, changed, "-n", "--quiet", "rules", package=package)
+    rest = dict(EIGENVALUE_RERUN)
+    del rest["run_study"]
+    assert _job_counts(proc.stdout + proc.stderr) == rest, proc.stdout + proc.stderr
+
+
+def test_a_deleted_result_is_rebuilt_from_its_slice(tiny_run, package, tmp_path):
+    run = _copy_run(tiny_run, tmp_path)
+    (run / "results" / "eigenvalues" / "fp2_wy40.nc").unlink()
+    proc = _snakemake(run, TINY, "-n", "-p", package=package)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out
+    assert _job_counts(out) == EIGENVALUE_RERUN, out
+    runs = [c for c in _shell_commands(out) if "dualspin run" in c]
+    assert len(runs) == 1 and "--slice results/slices/eigenvalues/fp2_wy40.json" in runs[0], runs
+
+
+def test_the_thread_count_reaches_the_study_jobs(tmp_path, package):
+    def study_commands(*extra):
+        proc = _snakemake(tmp_path, TINY, "-n", "-p", *extra, package=package)
+        assert proc.returncode == 0, proc.stderr[-4000:]
+        commands = [c for c in _shell_commands(proc.stdout) if "dualspin run" in c]
+        assert len(commands) == len(TINY_JOBS)
+        others = [c for c in _shell_commands(proc.stdout) if "dualspin run" not in c]
+        assert others and not any("NUMBA_NUM_THREADS" in c for c in others)
+        # Snakemake prints a job's thread count when it is above one: study jobs only.
+        blocks = re.split(r"\n(?=(?:local)?rule \w+:)", proc.stdout)
+        threaded = {b.split(":")[0].split()[-1] for b in blocks
+                    if re.search(r"^\s+threads: \d+$", b, re.M)}
+        return commands, threaded
+
+    commands, threaded = study_commands()
+    assert all(c.startswith("NUMBA_NUM_THREADS=2 dualspin run ") for c in commands), commands
+    assert threaded == {"run_study"}
+    commands, threaded = study_commands("--set-threads", "run_study=1")
+    assert all(c.startswith("NUMBA_NUM_THREADS=1 dualspin run ") for c in commands), commands
+    assert threaded == set()
+    commands, _ = study_commands("--cores", "1")      # capped at the cores given
+    assert all(c.startswith("NUMBA_NUM_THREADS=1 dualspin run ") for c in commands), commands
+    assert not (tmp_path / "results").exists()         # a dry run writes no slice
+
+
+def _files(path: Path) -> set[str]:
+    return {str(p.relative_to(path)) for p in path.rglob("*")} if path.exists() else set()
+
+
+def test_configfile_from_the_repository_root_runs_only_its_cases(package):
+    before = _files(ROOT / "results")
+    proc = _snakemake(None, "tests/data/tiny_config.yaml", "-n", "-F", package=package, cwd=ROOT)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out[-4000:]
+    assert set(re.findall(r"wildcards: study=(\w+), case=([\w-]+)", out)) == TINY_JOBS
+    assert set(re.findall(r"results/(\w+)/([\w-]+)\.nc", out)) == TINY_JOBS
+    assert _files(ROOT / "results") == before
+    ignored = subprocess.run(["git", "check-ignore", "-q", ".snakemake"], cwd=ROOT)
+    assert ignored.returncode == 0
+
+
+def test_several_configfiles_merge_in_the_order_given(tmp_path, package):
+    def edit(config):
+        config["studies"]["eigenvalues"]["cases"] = {
+            "fp2_wz20": {"feature_point": "FP2", "wy2": 0, "wz2": 20}}
+        config["studies"]["phase_trajectories"]["duration"]["value"] = 0.4
+
+    other = _edited_config(tmp_path, edit)
+    before = _files(ROOT / "results")
+
+    def run_config(*files):
+        proc = _snakemake(None, list(files), "-n", "-p", "-F", package=package, cwd=ROOT)
+        assert proc.returncode == 0, proc.stderr[-4000:]
+        report = next(c for c in _shell_commands(proc.stdout) if c.startswith("dualspin report"))
+        args = shlex.split(report)
+        config = json.loads(args[args.index("--config-json") + 1])
+        jobs = set(re.findall(r"wildcards: study=(\w+), case=([\w-]+)", proc.stdout))
+        return config, jobs
+
+    # From the repository root: only these files, not config/config.yaml underneath.
+    config, jobs = run_config("tests/data/tiny_config.yaml", other)
+    assert jobs == TINY_JOBS | {("eigenvalues", "fp2_wz20")}
+    assert config["studies"]["phase_trajectories"]["duration"]["value"] == 0.4
+    config, jobs = run_config(other, "tests/data/tiny_config.yaml")
+    assert jobs == TINY_JOBS | {("eigenvalues", "fp2_wz20")}
+    assert config["studies"]["phase_trajectories"]["duration"]["value"] == 0.5
+    assert _files(ROOT / "results") == before
 
 
 @pytest.mark.parametrize("path, value, message", [

@@ -1,22 +1,50 @@
-# Shared helpers: configuration validation (before any job), case lists, slices.
+# Shared helpers: the run's configuration (read and validated before any job), case
+# lists, the configuration slice of each job and what each job's code is.
 
+import copy
 import json
+import os
+from functools import lru_cache
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
+from snakemake.utils import update_config
 
 from dualspin import config as dualspin_config
 from dualspin.io import code_version
 
 SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
+DEFAULT_CONFIGFILE = "config/config.yaml"
 
-try:
-    dualspin_config.validate(config, SCHEMA)
-except dualspin_config.ConfigError as exc:
-    raise WorkflowError(str(exc)) from None
 
-# Part of every job's params: a change to the package's code reruns the jobs.
-CODE_VERSION = code_version()
+def run_config():
+    """The configuration of this run.
+
+    ``config/config.yaml``, or in its place the files given with ``--configfile``, merged
+    in the order given (a later file's value wins; mappings merge key by key, lists are
+    replaced). Each file is read and validated by ``dualspin.config.load_config`` (so a
+    key given twice, an unknown key or a bad value is refused, naming the file's key),
+    ``--config key=value`` goes on top, and the merge is validated again.
+    """
+    files = [str(path) for path in workflow.overwrite_configfiles] or [DEFAULT_CONFIGFILE]
+    merged = {}
+    try:
+        for path in files:
+            if not Path(path).is_file():
+                raise dualspin_config.ConfigError(
+                    f"configuration file {path!r}: not found (from {os.getcwd()})")
+            update_config(merged, dualspin_config.load_config(path, SCHEMA))
+        update_config(merged, copy.deepcopy(dict(workflow.config_settings.config)))
+        return dualspin_config.validate(merged, SCHEMA)
+    except dualspin_config.ConfigError as exc:
+        raise WorkflowError(str(exc)) from None
+
+
+# Snakemake has already merged any --configfile into `config` with its own loader; the
+# run uses exactly the configuration read above instead.
+_run_config = run_config()
+config.clear()
+config.update(_run_config)
 
 
 def cases(study):
@@ -32,9 +60,86 @@ def all_study_outputs():
     return [path for study in dualspin_config.STUDIES for path in study_outputs(study)]
 
 
-def case_json(study, case):
-    """The job's self-contained configuration slice, as JSON for the command line."""
-    return json.dumps(dualspin_config.case_slice(config, study, case), sort_keys=True)
+# -- configuration slices ------------------------------------------------------------
+# Each job reads results/slices/<study>/<case>.json: its configuration slice with the
+# provenance, source and description strings left out (dualspin.config.numeric_slice),
+# the numbers its result depends on. The files are written here, when the Snakefile is
+# read, and only where their content changes, so that a slice's modification time moves
+# exactly when its numbers do and Snakemake reruns exactly the jobs whose numbers
+# changed. A dry run writes nothing: there the slice's digest among the job's params
+# shows a change, and a slice file not written yet is left out of the job's inputs.
+
+WRITES_SLICES = workflow.is_main_process and not getattr(workflow.output_settings, "dryrun", False)
+
+
+def slice_path(study, case):
+    return f"results/slices/{study}/{case}.json"
+
+
+@lru_cache(maxsize=None)
+def _numeric_slice(study, case):
+    return dualspin_config.numeric_slice(dualspin_config.case_slice(config, study, case))
+
+
+def slice_text(study, case):
+    """The job's slice as the JSON text of its file (sorted keys)."""
+    return json.dumps(_numeric_slice(study, case), sort_keys=True, indent=1) + "\n"
+
+
+def slice_sha256(study, case):
+    """SHA-256 of the job's slice, the ``config_sha256`` its NetCDF file will carry."""
+    return dualspin_config.slice_sha256(_numeric_slice(study, case))
+
+
+def write_slice(study, case):
+    """Write the slice file of one job unless it already holds exactly this content."""
+    path, text = Path(slice_path(study, case)), slice_text(study, case)
+    if path.is_file() and path.read_text(encoding="utf-8") == text:
+        return
+    path.parent.mkdir(parents=True, exist_ok=True)
+    part = path.with_name(path.name + ".part")
+    part.write_text(text, encoding="utf-8")
+    os.replace(part, path)
+
+
+def slice_input(wildcards):
+    """The slice file a job reads (in a dry run only once it exists)."""
+    path = slice_path(wildcards.study, wildcards.case)
+    return [path] if WRITES_SLICES or Path(path).is_file() else []
+
+
+if WRITES_SLICES:
+    for _study in config.get("studies", {}):
+        for _case in cases(_study):
+            write_slice(_study, _case)
+
+
+# -- the code each job depends on ----------------------------------------------------
+# A job's params carry a digest of the modules it runs (dualspin.io.code_version: the
+# module and every in-package module it imports, comments and docstrings aside), so an
+# edit reruns the jobs whose code it changes and no others.
+
+
+@lru_cache(maxsize=None)
+def module_code(*modules):
+    return code_version(*modules)
+
+
+def study_code(study):
+    """The code of a simulation job: its study's module and the NetCDF writer."""
+    from dualspin.studies import STUDY_FUNCTIONS
+
+    return module_code(STUDY_FUNCTIONS[study].__module__, "dualspin.io.netcdf")
+
+
+def figure_code(name):
+    """The code of a figure or table job: the module of its drawing function."""
+    from dualspin.figures import FIGURES
+
+    return module_code(FIGURES[name].__module__)
+
+
+# -- figure inputs and final targets -------------------------------------------------
 
 
 def figure_inputs(study, *figures):
@@ -73,7 +178,12 @@ def report_figures():
 
 
 def final_outputs():
-    out = ["results/reproduction.csv"]
+    """Every study output, the reproduction table, Table 3, the figures and the report.
+
+    The study outputs are targets of their own so that a result deleted by hand is made
+    again (and what reads it redone) even where everything downstream is present.
+    """
+    out = all_study_outputs() + ["results/reproduction.csv"]
     out += multiext("reports/table3", ".csv", ".md", ".png", ".svg")
     for name in figure_names():
         out += multiext(f"reports/figures/{name}", ".png", ".svg")

@@ -1,4 +1,5 @@
-# The paper's figures and tables, drawn from the NetCDF outputs only.
+# The paper's figures and tables, drawn from the NetCDF outputs only. A job reruns when
+# an input changes or the code of its own drawing module does (figure_code); one thread.
 
 
 rule fig3_phase_trajectories:
@@ -8,7 +9,8 @@ rule fig3_phase_trajectories:
         report(multiext("reports/figures/fig3", ".png", ".svg"),
                caption="../report/fig3.rst", category="4.1 Phase trajectories"),
     params:
-        code=CODE_VERSION,
+        code=figure_code("fig3"),
+    threads: 1
     log:
         "results/logs/fig3.log",
     shell:
@@ -22,7 +24,8 @@ rule fig4_equilibrium_branches:
         report(multiext("reports/figures/fig4", ".png", ".svg"),
                caption="../report/fig4.rst", category="4.1 Equilibria"),
     params:
-        code=CODE_VERSION,
+        code=figure_code("fig4"),
+    threads: 1
     log:
         "results/logs/fig4.log",
     shell:
@@ -36,7 +39,8 @@ rule table3_comparison:
         report(multiext("reports/table3", ".csv", ".md", ".png", ".svg"),
                caption="../report/table3.rst", category="4.1 Equilibria"),
     params:
-        code=CODE_VERSION,
+        code=figure_code("table3"),
+    threads: 1
     log:
         "results/logs/table3.log",
     shell:
@@ -57,7 +61,8 @@ rule fig6_density_sequence:
         report(multiext("reports/figures/fig6", ".png", ".svg"),
                caption="../report/fig6.rst", category="4.3 Bifurcation in air density"),
     params:
-        code=CODE_VERSION,
+        code=figure_code("fig6"),
+    threads: 1
     log:
         "results/logs/fig6.log",
     shell:
@@ -71,7 +76,8 @@ rule fig7_limit_cycle:
         report(multiext("reports/figures/fig7", ".png", ".svg"),
                caption="../report/fig7.rst", category="4.3 Bifurcation in air density"),
     params:
-        code=CODE_VERSION,
+        code=figure_code("fig7"),
+    threads: 1
     log:
         "results/logs/fig7.log",
     shell:
@@ -87,7 +93,8 @@ rule fig8_wind_density_sequences:
         report(multiext("reports/figures/fig8", ".png", ".svg"),
                caption="../report/fig8.rst", category="4.3 Bifurcation in air density"),
     params:
-        code=CODE_VERSION,
+        code=figure_code("fig8"),
+    threads: 1
     log:
         "results/logs/fig8.log",
     shell:
@@ -101,7 +108,8 @@ rule fig9_wind_sequence:
         report(multiext("reports/figures/fig9", ".png", ".svg"),
                caption="../report/fig9.rst", category="4.3 Bifurcation in air density"),
     params:
-        code=CODE_VERSION,
+        code=figure_code("fig9"),
+    threads: 1
     log:
         "results/logs/fig9.log",
     shell:
@@ -116,7 +124,8 @@ rule fig10_static_moment_sequences:
         report(multiext("reports/figures/fig10", ".png", ".svg"),
                caption="../report/fig10.rst", category="4.4.1 Static-moment nonlinearity"),
     params:
-        code=CODE_VERSION,
+        code=figure_code("fig10"),
+    threads: 1
     log:
         "results/logs/fig10.log",
     shell:
@@ -131,7 +140,8 @@ rule fig11_damping_moment_sequences:
         report(multiext("reports/figures/fig11", ".png", ".svg"),
                caption="../report/fig11.rst", category="4.4.2 Damping nonlinearity"),
     params:
-        code=CODE_VERSION,
+        code=figure_code("fig11"),
+    threads: 1
     log:
         "results/logs/fig11.log",
     shell:
@@ -145,7 +155,8 @@ rule fig12_critical_trajectory:
         report(multiext("reports/figures/fig12", ".png", ".svg"),
                caption="../report/fig12.rst", category="4.4.1 Static-moment nonlinearity"),
     params:
-        code=CODE_VERSION,
+        code=figure_code("fig12"),
+    threads: 1
     log:
         "results/logs/fig12.log",
     shell:
@@ -159,7 +170,8 @@ rule hopf_analysis_figure:
         report(multiext("reports/figures/hopf", ".png", ".svg"),
                caption="../report/hopf.rst", category="4.3 Bifurcation in air density"),
     params:
-        code=CODE_VERSION,
+        code=figure_code("hopf"),
+    threads: 1
     log:
         "results/logs/hopf.log",
     shell:

@@ -1,6 +1,6 @@
 # The self-contained HTML reproduction report: the table, every figure made, the study
-# outputs' provenance and the configuration (passed whole, as JSON, so that the merged
-# configuration of --configfile runs is the one reported).
+# outputs' provenance and the configuration of the run (passed whole, as JSON: the
+# report shows every value's provenance and source, so an edit to those texts reruns it).
 
 
 rule html_report:
@@ -12,7 +12,8 @@ rule html_report:
         "reports/report.html",
     params:
         config=lambda wildcards: json.dumps(config, sort_keys=True),
-        code=CODE_VERSION,
+        code=module_code("dualspin.report"),
+    threads: 1
     log:
         "results/logs/report.log",
     shell:

@@ -7,7 +7,8 @@ rule reproduction_table:
     output:
         "results/reproduction.csv",
     params:
-        code=CODE_VERSION,
+        code=module_code("dualspin.reproduction", "dualspin.io.netcdf"),
+    threads: 1
     log:
         "results/logs/reproduction.log",
     shell:

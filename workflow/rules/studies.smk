@@ -1,4 +1,5 @@
-# One job per (study, case): config slice in, one NetCDF file out.
+# One job per (study, case): its configuration slice in (results/slices/, written by
+# common.smk), one NetCDF file out.
 # Studies: phase_trajectories (Fig. 3), equilibrium_branch (Fig. 4), eigenvalues (Table 3),
 # calibration (parameters the paper omits), projection_sequence (Figs. 6, 8-11),
 # threshold (section 4.4), hopf (section 4.3, Fig. 7), critical_trajectory (Fig. 12).
@@ -9,14 +10,21 @@ wildcard_constraints:
     case="[A-Za-z0-9][A-Za-z0-9_-]*",
 
 
+# A study job's numba pool (the batched integrations) has as many threads as Snakemake
+# gives the job, 2 unless `--set-threads run_study=N`; Snakemake caps it at --cores and
+# sets the BLAS pools (OMP_NUM_THREADS, ...) to the same count.
 rule run_study:
+    input:
+        slice=slice_input,
     output:
         "results/{study}/{case}.nc",
     params:
-        slice=lambda wc: case_json(wc.study, wc.case),
-        code=CODE_VERSION,
+        slice=lambda wc: slice_path(wc.study, wc.case),
+        config_sha256=lambda wc: slice_sha256(wc.study, wc.case),
+        code=lambda wc: study_code(wc.study),
+    threads: 2
     log:
         "results/logs/{study}/{case}.log",
     shell:
-        "dualspin run {wildcards.study} {wildcards.case} --slice {params.slice:q} "
-        "--out {output} 2> {log}"
+        "NUMBA_NUM_THREADS={threads} dualspin run {wildcards.study} {wildcards.case} "
+        "--slice {params.slice} --out {output} 2> {log}"

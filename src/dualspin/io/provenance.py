@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import contextlib
 import datetime as _dt
-import hashlib
 import subprocess
 import sys
 from importlib import metadata
@@ -62,12 +61,15 @@ def provenance_attrs(title: str, config_sha256: str, command: str = "") -> dict[
     }
 
 
-def code_version() -> str:
-    """SHA-256 over the package's source and data files: changes whenever the code does."""
-    root = Path(__file__).resolve().parents[1]
-    h = hashlib.sha256()
-    for path in sorted(root.rglob("*")):
-        if path.suffix in (".py", ".csv", ".yaml") and "__pycache__" not in path.parts:
-            h.update(str(path.relative_to(root)).encode())
-            h.update(path.read_bytes())
-    return h.hexdigest()[:16]
+def code_version(*modules: str) -> str:
+    """Version stamp of the code behind a result: 16 hex digits of a source digest.
+
+    The digest (:func:`dualspin.sources.source_digest`) covers ``modules`` (dotted names,
+    e.g. ``"dualspin.studies.phase"``, at least one), every module of the package they
+    import, directly or through others, and the data files those modules declare;
+    comments, docstrings and formatting do not count.  The package is the one this
+    module belongs to, wherever it is imported from.
+    """
+    from ..sources import source_digest
+
+    return source_digest(*modules, root=Path(__file__).resolve().parents[1])[:16]
