@@ -49,7 +49,7 @@ __all__ = ["ParameterError", "RocketParameters", "LIFT_WIND_MODES", "FIELD_SPECS
 #: A field value: one number, or an array of them for a batch of parameter sets.
 Scalar = float | np.ndarray
 
-#: How the lift's wind terms K_y, K_z are formed (see MODEL.md):
+#: How the lift's wind terms K_y, K_z are formed (see docs/model.md, 'Lift wind terms'):
 #: ``"axial"`` (default) uses K_y = K_z = v_rξ, the lift of c_y·(v_r² ξ − (v_r·ξ) v_r);
 #: ``"as_printed"`` uses K_y = v_rη, K_z = v_rζ as eq. 15 of the paper prints them.
 LIFT_WIND_MODES = ("axial", "as_printed")
@@ -127,7 +127,7 @@ def _check(name: str, value: Any) -> Scalar:
 
 @dataclass(frozen=True)
 class RocketParameters:
-    """All coefficients of the 4-D angular-motion ODE (MODEL.md, eq. 17).
+    """All coefficients of the 4-D angular-motion ODE (docs/model.md, 'Parameters').
 
     Construct with keyword arguments; every field listed in :data:`FIELD_SPECS`
     is validated.  Derived quantities (reference area, spin coupling P, q = ρS/2)
