@@ -1,4 +1,4 @@
-r"""Right-hand side and analytic Jacobian of the angular-motion ODE (MODEL.md).
+r"""Right-hand side and analytic Jacobian of the angular-motion ODE (docs/model.md, 'Equations of motion').
 
 State ``x = (δ1, δ2, ωη, ωζ)`` [rad, rad, rad/s, rad/s] in the last axis of an array
 of any leading shape; parameter fields broadcast against the leading shape.
