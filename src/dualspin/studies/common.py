@@ -4,7 +4,7 @@ values the model cannot give turned into results.
 A study may report *claims*: numbers (or pass/fail checks) that the reproduction
 table compares with the paper.  They travel inside the study's Dataset as the
 variables ``claim_value``, ``claim_unit``, ``claim_pass`` and ``claim_note`` over
-the dimension ``claim`` (the claim ids of ``PAPER.md``).
+the dimension ``claim`` (claim ids as in docs/protocols.md, 'Claims and the reproduction table').
 
 Not every configured input has an answer: an equilibrium Newton cannot reach from the
 origin, a branch lost at a fold, a threshold bracket that holds no change (its ends
@@ -128,7 +128,7 @@ class ClaimSet:
 
     def to_dataset(self) -> xr.Dataset:
         coords = {"claim": ("claim", np.array(self.ids, dtype=object),
-                            {"long_name": "claim id (PAPER.md)"})}
+                            {"long_name": "claim id (docs/protocols.md, 'Claims and the reproduction table')"})}
         return xr.Dataset(
             {
                 "claim_value": ("claim", np.array(self.values),
