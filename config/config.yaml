@@ -16,7 +16,7 @@ rocket:
   diameter: {value: 0.122, unit: m, provenance: assumed, source: "122-mm class rocket; a free fit to Table 3 gives 0.1220 +- 0.0004"}
   canard_spin_momentum: {value: 0.0, unit: kg m2 s-1, provenance: fitted, source: "C_f*omega_f; a fit to Table 3 gives ~0"}
 
-# Model options (MODEL.md).
+# Model options (docs/model.md, 'Damping arm' and 'Lift wind terms').
 options:
   damping_length: length        # length (L = l, default) | length_times_diameter (eq. 17 as printed, L = l*d)
   lift_wind: axial              # axial (K_y = K_z = v_r_xi, default) | as_printed (K_y = v_r_eta, K_z = v_r_zeta)
@@ -43,7 +43,7 @@ feature_points:
     cm_q: {value: 1.0, unit: "1", provenance: paper, source: "Table 1, m_zz"}
     cm_magnus: {value: -5.8, unit: "1", provenance: paper, source: "Table 1, m_y"}
 
-# Initial state of every trajectory (the paper's signs were lost; MODEL.md explains this choice).
+# Initial state of every trajectory (the paper's signs were lost; docs/model.md, 'Initial state', explains this choice).
 initial_state:
   delta1: {value: -1.0, unit: deg, provenance: assumed, source: "paper prints [1 rad, 1 rad, 0.5, 0.5] with signs lost"}
   delta2: {value: 1.0, unit: deg, provenance: assumed, source: "as above"}
@@ -51,7 +51,7 @@ initial_state:
   omega_zeta: {value: -0.5, unit: rad s-1, provenance: assumed, source: "as above"}
 
 # A trajectory has diverged once its total angle of attack exceeds this bound.
-divergence_bound: {value: 90.0, unit: deg, provenance: assumed, source: "MODEL.md instability protocol"}
+divergence_bound: {value: 90.0, unit: deg, provenance: assumed, source: "docs/protocols.md, 'Divergence'"}
 
 studies:
   # Fig. 3: phase trajectories; each case is one panel, always drawn against the no-wind trajectory.
@@ -94,14 +94,14 @@ studies:
         checks:
           - {free: cm_magnus, feature_point: FP1}
           - {free: diameter}
-        # MODEL.md: the FP1 (10, 10) case does not fit the other rows; report it, do not fit it.
+        # docs/model.md, 'The excluded Table 3 row': the FP1 (10, 10) case does not fit the other rows; report it, do not fit it.
         # (Excluding only its frequency 33.54 and keeping its real part gives m = 46.07 kg.)
         exclude: [eig.fp1.wy10wz10.mode1.re, eig.fp1.wy10wz10.mode1.im]
         rounding: 0.005           # half a unit in the last printed digit of Table 3
         perturbations: 200        # refits on uniformly perturbed tables
         seed: 20250728
 
-  # Figs. 6, 8-11: phase trajectory projection sequences (PAPER.md 4.2). For each value of the
+  # Figs. 6, 8-11: phase trajectory projection sequences (paper 4.2; docs/protocols.md, 'Projection sequences'). For each value of the
   # swept parameter the trajectory from the initial state is integrated, the transient dropped,
   # and the projected angle sampled at a fixed interval (the paper: every 50th of 3000 points
   # over 7 s). Each value is classed settled / oscillating / diverged; where the class changes
@@ -181,7 +181,7 @@ studies:
              sweep: {parameter: cm_q3, lower: -60.0, upper: 0.0, tolerance: 0.005, unit: rad-2}}
           - {claim: thr.mzz2.wz60, panel: b, fixed: {wz2: {value: 60.0, unit: m s-1}},
              sweep: {parameter: cm_q3, lower: -60.0, upper: 0.0, tolerance: 0.005, unit: rad-2}}
-      wind_mzz2_m25:    # the paper prints mzz2 = 25; MODEL.md: Table 5 case 3, i.e. -25
+      wind_mzz2_m25:    # the paper prints mzz2 = 25; docs/model.md, 'The sign of m_zz2': Table 5 case 3, i.e. -25
         feature_point: FP2
         order_claim: thr.wind_mzz2_m25.wz_first
         figure: fig11
