@@ -1,4 +1,4 @@
-"""The model of MODEL.md: signs, structure, vectorisation and the analytic Jacobian."""
+"""The model of docs/model.md: signs, structure, vectorisation and the analytic Jacobian."""
 
 from __future__ import annotations
 
