@@ -18,11 +18,11 @@ feature_points:
     cm_q: {value: 1.0, unit: "1", provenance: paper, source: "Table 1"}
     cm_magnus: {value: -5.8, unit: "1", provenance: paper, source: "Table 1"}
 initial_state:
-  delta1: {value: -1.0, unit: deg, provenance: assumed, source: "MODEL.md"}
-  delta2: {value: 1.0, unit: deg, provenance: assumed, source: "MODEL.md"}
-  omega_eta: {value: 0.5, unit: rad s-1, provenance: assumed, source: "MODEL.md"}
-  omega_zeta: {value: -0.5, unit: rad s-1, provenance: assumed, source: "MODEL.md"}
-divergence_bound: {value: 90.0, unit: deg, provenance: assumed, source: "MODEL.md"}
+  delta1: {value: -1.0, unit: deg, provenance: assumed, source: "docs/model.md, 'Initial state'"}
+  delta2: {value: 1.0, unit: deg, provenance: assumed, source: "docs/model.md, 'Initial state'"}
+  omega_eta: {value: 0.5, unit: rad s-1, provenance: assumed, source: "docs/model.md, 'Initial state'"}
+  omega_zeta: {value: -0.5, unit: rad s-1, provenance: assumed, source: "docs/model.md, 'Initial state'"}
+divergence_bound: {value: 90.0, unit: deg, provenance: assumed, source: "docs/protocols.md, 'Divergence'"}
 studies:
   phase_trajectories:
     duration: {value: 0.5, unit: s}
