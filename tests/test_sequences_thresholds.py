@@ -3,34 +3,35 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
 from numba import njit
 
 from dualspin.engine.batch import CompiledSystem
-from dualspin.engine.sequences import DIVERGED, OSCILLATING, SETTLED, projection_sequence
+from dualspin.engine.sequences import DIVERGED, FAILED, OSCILLATING, SETTLED, projection_sequence
 from dualspin.engine.thresholds import converged_critical_values, critical_values
 
 
-@njit(cache=True)
+@njit
 def _growth_rhs(x, p, out):
     out[0] = p[0] * x[0]
 
 
-@njit(cache=True)
+@njit
 def _growth_bound(x, p):
     return abs(x[0]) - p[1]
 
 
-@njit(cache=True)
+@njit
 def _hopf_rhs(x, p, out):
     r2 = x[0] * x[0] + x[1] * x[1]
     out[0] = p[0] * x[0] - x[1] - x[0] * r2
     out[1] = x[0] + p[0] * x[1] - x[1] * r2
 
 
-@njit(cache=True)
+@njit
 def _never(x, p):
     return -1.0
 
@@ -147,3 +148,115 @@ def test_points_per_round_must_be_positive():
         projection_sequence(GROWTH, np.array([0.0, 10.0]), "mu", [0.0, 1.0], np.array([1.0]),
                             component=0, t_end=1.0, transient=0.0, sample_interval=0.5,
                             settle_tolerance=1e-3, refine_tolerance=1e-3, points_per_round=0)
+
+
+# -- solver failures: neither bounded nor divergent ------------------------------------------
+
+@njit
+def _blow_up_rhs(x, p, out):
+    out[0] = p[0] * x[0] * x[0]
+
+
+@njit
+def _spin_growth_rhs(x, p, out):
+    w = p[2] / p[0]
+    out[0] = p[0] * x[0]
+    out[1] = w * x[2]
+    out[2] = -w * x[1]
+
+
+@njit
+def _fast_band_rhs(x, p, out):
+    w = p[3] if p[2] <= p[1] <= p[2] + 2.0 else 1.0
+    out[0] = x[0]
+    out[1] = w * x[2]
+    out[2] = -w * x[1]
+
+
+@njit
+def _first_bound(x, p):
+    return abs(x[0]) - p[1]
+
+
+#: x' = μ x² from x0 = 1 blows up at t = 1/μ; with no bound the step size underflows
+#: there while x is still finite (~1e14): a solver failure, not a divergence.
+BLOW_UP = CompiledSystem(rhs=_blow_up_rhs, state_names=("x",), parameter_names=("mu",))
+#: x' = μ x (bound |x| = X) beside a rotation (y, z) at c/μ rad/s: the step count of a
+#: bounded run grows like c·T/μ, so a small max_steps fails the small μ only.
+SPIN_GROWTH = CompiledSystem(rhs=_spin_growth_rhs, state_names=("x", "y", "z"),
+                             parameter_names=("mu", "bound", "c"), divergence=_first_bound)
+#: x' = x with the bound X swept (divergent by T iff X < e^T) beside a rotation that is
+#: fast (w rad/s) only for X in [band, band + 2]: there a small max_steps fails.
+FAST_BAND = CompiledSystem(rhs=_fast_band_rhs, state_names=("x", "y", "z"),
+                           parameter_names=("unused", "bound", "band", "w"),
+                           divergence=_first_bound)
+
+
+def test_a_step_size_underflow_is_the_class_failed_never_diverged():
+    seq = projection_sequence(BLOW_UP, np.array([0.0]), "mu", np.linspace(0.1, 1.0, 10),
+                              np.array([1.0]), component=0, t_end=2.0, transient=0.0,
+                              sample_interval=0.1, settle_tolerance=1e-6, refine_tolerance=1e-3)
+    blows = seq.values > 0.5 + 1e-12              # blow-up time 1/μ < t_end
+    assert np.all(seq.status[blows] == FAILED) and np.all(seq.status[~blows] == OSCILLATING)
+    assert not np.any(seq.status == DIVERGED) and np.all(np.isnan(seq.t_diverged))
+    np.testing.assert_allclose(seq.t_stop[blows], 1.0 / seq.values[blows], rtol=1e-6)
+    assert set(seq.failure[blows]) == {"step size underflow"} and set(seq.failure[~blows]) == {""}
+    # The change to FAILED is reported, not bisected: no value was added.
+    (edge,) = seq.transitions
+    assert (edge.from_status, edge.to_status) == (OSCILLATING, FAILED) and edge.involves_failure
+    assert edge.width > 1e-3 and seq.rounds == 0 and seq.values.size == 10
+
+
+def test_max_steps_fails_part_of_a_sweep_and_the_divergence_edge_is_still_refined():
+    T, bound = 2.0, 50.0
+    seq = projection_sequence(SPIN_GROWTH, np.array([0.0, bound, 20.0]), "mu",
+                              np.linspace(0.25, 4.0, 16), np.array([1.0, 1.0, 0.0]), component=0,
+                              t_end=T, transient=0.0, sample_interval=0.1, settle_tolerance=1e-6,
+                              refine_tolerance=1e-3, max_steps=150)
+    failed = seq.status == FAILED
+    assert failed.any() and set(seq.failure[failed]) == {"max_steps"}
+    assert np.all(seq.values[failed] < 1.0)          # the runs that need most steps
+    assert np.all(seq.status[seq.values > math.log(bound) / T] == DIVERGED)
+    assert not np.any(np.isfinite(seq.t_diverged[failed]))
+    assert np.all((seq.t_stop[failed] > 0) & (seq.t_stop[failed] < T))
+    (to_failed,) = seq.transitions_between(FAILED, OSCILLATING)
+    assert to_failed.width == pytest.approx(0.25)                 # left as it was
+    (edge,) = seq.transitions_between(OSCILLATING, DIVERGED)
+    assert seq.refined and edge.width <= 1e-3 * (1 + 1e-9)
+    assert edge.lower <= math.log(bound) / T <= edge.upper
+
+
+def test_a_failed_checked_end_gives_nan_with_the_reason():
+    res = critical_values(BLOW_UP, np.array([0.0]), "mu", 0.1, 1.0, np.array([1.0]), 2.0,
+                          tolerance=1e-3)
+    assert np.isnan(res.critical[0]) and res.failed[0] and not res.bracketed[0]
+    assert res.reason[0] == ("checked end: solver failure (step size underflow) at mu = 1 "
+                             "at t = 1 s")
+    assert res.probe_status.tolist() == [0, 2] and res.probe_value.tolist() == [0.1, 1.0]
+    lad = converged_critical_values(BLOW_UP, np.array([0.0]), "mu", 0.1, 1.0, np.array([1.0]),
+                                    end_time=2.0, max_end_time=4.0, convergence=0.01,
+                                    tolerance=1e-3)
+    assert np.isnan(lad.final.critical[0]) and not lad.converged[0]
+    assert "solver failure (step size underflow) at mu = 1 at t = 1 s" in lad.final.reason[0]
+
+
+def test_a_failed_probe_the_bisection_needs_stops_it_with_nan_and_the_reason():
+    # Bounded end X = 20, divergent end X = 1; the band [8, 10] above e² = 7.39 fails.
+    # Counting all stops as divergence would put the threshold at the band's top.
+    res = critical_values(FAST_BAND, np.array([0.0, 0.0, 8.0, 2000.0]), "bound", 1.0, 20.0,
+                          np.array([1.0, 1.0, 0.0]), 2.0, tolerance=1e-6, max_steps=400)
+    assert res.bracketed[0] and res.failed[0] and np.isnan(res.critical[0])
+    assert res.reason[0].startswith("solver failure (max_steps) at bound = ")
+    assert "the search needs this run" in res.reason[0]
+    lo, hi = (float(v) for v in re.findall(r"lies in \[(\S+), (\S+)\]", res.reason[0])[0])
+    assert lo <= math.exp(2.0) <= hi
+    assert (res.probe_status == 2).sum() >= 1
+
+
+def test_a_failed_probe_beyond_the_first_divergent_one_is_not_needed():
+    # The failing band [3, 5] lies inside the divergent side: the threshold e² stands.
+    res = critical_values(FAST_BAND, np.array([0.0, 0.0, 3.0, 2000.0]), "bound", 1.0, 20.0,
+                          np.array([1.0, 1.0, 0.0]), 2.0, tolerance=1e-6, max_steps=400)
+    assert (res.probe_status == 2).any()
+    assert res.bracketed[0] and not res.failed[0] and res.reason[0] == ""
+    assert res.lower[0] <= math.exp(2.0) <= res.upper[0]

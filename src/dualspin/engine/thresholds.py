@@ -1,18 +1,39 @@
 r"""Critical parameter values at which the motion diverges, by batched bisection.
 
-For a problem k the map ``μ ↦ diverged(μ)`` (did the trajectory from ``x0_k`` cross
-the divergence bound before ``t_end``?) is evaluated at both ends of a bracket
-``[lower_k, upper_k]``; exactly one end must diverge.  Each round evaluates
-``points`` interior values of every open bracket in one batched call and keeps, from
-the bounded end, the last bounded value and the first divergent one, so the width
-shrinks by ``points + 1`` per round (bisection is ``points = 1``).  The critical value
-is reported as its final bracket, never as a single number read off a plot.
+For a problem k the map ``μ ↦ outcome(μ)`` of the trajectory from ``x0_k`` over
+``[0, t_end]`` is evaluated at both ends of a bracket ``[lower_k, upper_k]``; exactly
+one end must diverge and the other stay bounded (reach ``t_end``).  Each round
+evaluates ``points`` interior values of every open bracket in one batched call and
+keeps, from the bounded end, the last bounded value and the first divergent one, so
+the width shrinks by ``points + 1`` per round (bisection is ``points = 1``).  The
+critical value is reported as its final bracket, never as a single number read off
+a plot.
+
+Solver failures
+---------------
+A run whose solver fails (step size underflow with a finite state, or ``max_steps``
+step attempts; see :mod:`dualspin.engine.outcomes`) is neither bounded nor
+divergent: nothing is known of its motion after the stop.  The rule:
+
+* a failed checked end: the bracket is not established; the critical value is NaN
+  (``failed``) with the run in ``reason``;
+* a failed interior probe that the search needs — the first probe of its round,
+  counted from the bounded end, that is not bounded: the critical value could lie
+  on either side of it, and no later probe can tell which without that run; the
+  search of that problem stops, its value is NaN, and ``reason`` names the run and
+  the interval known so far;
+* a failed probe beyond the first divergent one is not needed (that part of the
+  bracket is dropped either way) and does not change the result.
+
+A failure never shrinks a bracket and never yields a number.
 
 The end time matters when divergence is slow.  :func:`converged_critical_values`
 repeats the search with ``t_end`` doubled until the critical value moves by less than
 a relative ``convergence`` (plus the bracket tolerance).  A trajectory divergent by
 ``t`` is divergent by ``2t``, so each rung's divergent end bounds the next rung's
 bracket.
+
+Every integrated run is logged (``probe_*``) with its status and stop time.
 """
 
 from __future__ import annotations
@@ -23,6 +44,8 @@ from typing import Callable
 import numpy as np
 
 from .batch import CompiledSystem, integrate_batch
+from .outcomes import (DEFAULT_MAX_STEPS, DIVERGED, FAILED, REACHED_END, failure_causes,
+                       failure_reason)
 
 __all__ = ["ThresholdBracket", "ThresholdLadder", "critical_values", "converged_critical_values"]
 
@@ -33,8 +56,16 @@ class ThresholdBracket:
 
     ``bounded_side[k]`` is the end value at which problem k stays bounded and
     ``divergent_side[k]`` the one where it diverges; the critical value lies between.
-    ``bracketed[k]`` is False when the initial bracket did not contain a change (both
-    ends bounded, or both divergent); its entries are then NaN.
+    ``bracketed[k]`` is False when the checked ends did not show a change (both ends
+    bounded, both divergent, or an end failed); ``failed[k]`` is True when a solver
+    failure at a checked end or at a probe the search needs left the value unknown.
+    Where either holds the entries are NaN and ``reason[k]`` says why (``""`` where
+    the value is a number).
+
+    ``probe_problem``, ``probe_value``, ``probe_status`` and ``probe_time`` log every
+    run integrated, the checked ends first: its problem, parameter value, status
+    (:mod:`dualspin.engine.outcomes` codes) and stop time [s] (NaN where it reached
+    ``t_end``).
     """
 
     parameter: str
@@ -45,6 +76,12 @@ class ThresholdBracket:
     t_diverged: np.ndarray    # time of divergence at the divergent side [time units]
     rounds: int
     evaluations: int
+    failed: np.ndarray        # (K,) bool
+    reason: np.ndarray        # (K,) object str
+    probe_problem: np.ndarray
+    probe_value: np.ndarray
+    probe_status: np.ndarray
+    probe_time: np.ndarray    # [time units]
 
     @property
     def lower(self) -> np.ndarray:
@@ -84,18 +121,49 @@ def _broadcast(name: str, value, k: int) -> np.ndarray:
     return arr
 
 
+class _Runs:
+    """Integrates probes of the K problems and logs every run."""
+
+    def __init__(self, system, params, x0, index, parameter, t_end, rtol, atol, max_steps):
+        self.args = (system, params, x0, index, t_end, rtol, atol, max_steps)
+        self.parameter = parameter
+        self.log: list[tuple[np.ndarray, ...]] = []
+
+    def __call__(self, rows: np.ndarray, vals: np.ndarray):
+        """(status, stop time [NaN at t_end], failure reason) of each run."""
+        system, params, x0, index, t_end, rtol, atol, max_steps = self.args
+        p = params[rows].copy()
+        p[:, index] = vals
+        sol = integrate_batch(system, p, x0[rows], t_end, rtol=rtol, atol=atol,
+                              max_steps=max_steps)
+        t_stop = np.where(sol.status != REACHED_END, sol.final_time, np.nan)
+        causes = failure_causes(sol, max_steps)
+        reasons = np.array([failure_reason(c, self.parameter, v, t) if c else ""
+                            for c, v, t in zip(causes, vals, t_stop)], dtype=object)
+        self.log.append((rows, vals, sol.status, t_stop))
+        return sol.status, t_stop, reasons
+
+    def arrays(self):
+        if not self.log:
+            return np.zeros(0, np.int64), np.zeros(0), np.zeros(0, np.int8), np.zeros(0)
+        rows, vals, status, t = (np.concatenate(parts) for parts in zip(*self.log))
+        return rows.astype(np.int64), vals.astype(float), status.astype(np.int8), t
+
+
 def critical_values(system: CompiledSystem, params, parameter: str, lower, upper, x0,
                     t_end: float, *, tolerance, points: int = 7, rtol: float = 1e-10,
                     atol: float = 1e-12, max_rounds: int = 200,
+                    max_steps: int = DEFAULT_MAX_STEPS,
                     progress: Callable[[str], None] | None = None) -> ThresholdBracket:
     """Bracket, for each of K problems, the value of ``parameter`` where divergence begins.
 
     ``params`` (K, m) or (m,) are the base parameter vectors, ``x0`` (K, n) or (n,) the
     initial states, ``lower``/``upper``/``tolerance`` numbers or (K,) arrays.  The search
     ends when every bracket is at most ``tolerance`` wide, or as narrow as floating point
-    allows (no representable value strictly inside).  A run counts as divergent when the
-    integrator's divergence stop fires or it fails (step underflow, ``max_steps``): a
-    failure to continue is a loss of the motion too.
+    allows (no representable value strictly inside).  A run is divergent when the
+    integrator's divergence stop fires, bounded when it reaches ``t_end``; a solver
+    failure (step size underflow, ``max_steps`` step attempts per run) is neither, and
+    a problem whose search needs a failed run is NaN with the reason (module notes).
     """
     index = system.parameter_index(parameter)
     params = np.atleast_2d(np.asarray(params, dtype=float))
@@ -113,16 +181,21 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
     if points < 1:
         raise ValueError(f"points = {points!r}: must be an integer >= 1")
 
-    def diverged(rows: np.ndarray, vals: np.ndarray):
-        p = params[rows].copy()
-        p[:, index] = vals
-        sol = integrate_batch(system, p, x0[rows], t_end, rtol=rtol, atol=atol)
-        return sol.diverged, sol.t_diverged
-
+    run = _Runs(system, params, x0, index, parameter, t_end, rtol, atol, max_steps)
     rows = np.arange(k)
-    d_ends, t_ends = diverged(np.concatenate([rows, rows]), np.concatenate([lo, hi]))
-    d_lo, d_hi = d_ends[:k], d_ends[k:]
-    bracketed = d_lo != d_hi
+    s_ends, t_ends, r_ends = run(np.concatenate([rows, rows]), np.concatenate([lo, hi]))
+    s_lo, s_hi = s_ends[:k], s_ends[k:]
+    failed = (s_lo == FAILED) | (s_hi == FAILED)
+    d_lo, d_hi = s_lo == DIVERGED, s_hi == DIVERGED
+    bracketed = ~failed & (d_lo != d_hi)
+    reason = np.full(k, "", dtype=object)
+    for kk in range(k):
+        if failed[kk]:
+            reason[kk] = "checked end: " + "; ".join(r for r in (r_ends[kk], r_ends[k + kk]) if r)
+        elif not bracketed[kk]:
+            both = "divergent" if d_lo[kk] else "bounded"
+            reason[kk] = (f"no change in [{lo[kk]:.10g}, {hi[kk]:.10g}]: both ends {both} "
+                          f"by t = {t_end:g} s")
     good = np.where(bracketed & ~d_lo, lo, hi)        # bounded side
     bad = np.where(bracketed & ~d_lo, hi, lo)         # divergent side
     t_bad = np.where(bracketed & ~d_lo, t_ends[k:], t_ends[:k])
@@ -130,7 +203,8 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
     frac = np.arange(1, points + 1) / (points + 1)
     resolved = np.zeros(k, bool)      # bracket as narrow as floating point allows
     while True:
-        open_ = np.flatnonzero(bracketed & ~resolved & (np.abs(bad - good) > tol * (1 + 1e-12)))
+        open_ = np.flatnonzero(bracketed & ~failed & ~resolved
+                               & (np.abs(bad - good) > tol * (1 + 1e-12)))
         if open_.size == 0:
             break
         if rounds >= max_rounds:
@@ -144,28 +218,43 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
             break
         open_, trial = open_[~stuck], trial[~stuck]
         rounds += 1
-        d, t = diverged(np.repeat(open_, points), trial.ravel())
-        d, t = d.reshape(trial.shape), t.reshape(trial.shape)
-        evaluations += d.size
-        for row, (kk, dk) in enumerate(zip(open_, d)):
-            first = int(np.argmax(dk)) if dk.any() else points
+        st, t, why = run(np.repeat(open_, points), trial.ravel())
+        st, t, why = st.reshape(trial.shape), t.reshape(trial.shape), why.reshape(trial.shape)
+        evaluations += st.size
+        for row, (kk, sk) in enumerate(zip(open_, st)):
+            not_bounded = np.flatnonzero(sk != REACHED_END)
+            first = int(not_bounded[0]) if not_bounded.size else points
+            if first < points and sk[first] == FAILED:
+                below = trial[row, first - 1] if first > 0 else good[kk]
+                later = np.flatnonzero(sk[first + 1:] == DIVERGED)
+                above = trial[row, first + 1 + later[0]] if later.size else bad[kk]
+                failed[kk] = True
+                reason[kk] = (f"{why[row, first]}: the search needs this run; the critical "
+                              f"value lies in [{min(below, above):.10g}, "
+                              f"{max(below, above):.10g}], on either side of it")
+                continue
             if first > 0:
                 good[kk] = trial[row, first - 1]
             if first < points:
                 bad[kk], t_bad[kk] = trial[row, first], t[row, first]
         if progress:
             width = np.max(np.abs(bad - good)[open_])
+            lost = int(failed[open_].sum())
             progress(f"t_end = {t_end:g}: round {rounds}, {open_.size} open bracket(s), "
-                     f"widest {width:.3g}")
-    nan = np.where(bracketed, 0.0, np.nan)
+                     f"widest {width:.3g}" + (f", {lost} stopped by a solver failure"
+                                              if lost else ""))
+    number = bracketed & ~failed
+    nan = np.where(number, 0.0, np.nan)
     return ThresholdBracket(parameter, float(t_end), good + nan, bad + nan, bracketed,
-                            np.where(bracketed, t_bad, np.nan), rounds, evaluations)
+                            np.where(number, t_bad, np.nan), rounds, evaluations, failed, reason,
+                            *run.arrays())
 
 
 def converged_critical_values(system: CompiledSystem, params, parameter: str, lower, upper, x0,
                               *, end_time: float, max_end_time: float, convergence: float,
                               tolerance, factor: float = 2.0, points: int = 7,
                               rtol: float = 1e-10, atol: float = 1e-12,
+                              max_steps: int = DEFAULT_MAX_STEPS,
                               progress: Callable[[str], None] | None = None) -> ThresholdLadder:
     """:func:`critical_values` at ``end_time``, ``factor·end_time``, … until converged.
 
@@ -173,7 +262,8 @@ def converged_critical_values(system: CompiledSystem, params, parameter: str, lo
     ``convergence·|critical| + tolerance_k`` from rung i − 1; the ladder stops when all
     have, or when the next end time would exceed ``max_end_time``.
     ``end_time_used[k]`` is the first end time at which problem k had converged (NaN if
-    it never did).
+    it never did).  A rung on which problem k is NaN (no change in the bracket, or a
+    solver failure) neither converges it nor narrows its next bracket.
     """
     if not (0 < end_time <= max_end_time):
         raise ValueError(f"end_time = {end_time!r}: must be in (0, max_end_time = {max_end_time}]")
@@ -187,7 +277,8 @@ def converged_critical_values(system: CompiledSystem, params, parameter: str, lo
     used = None
     while True:
         rung = critical_values(system, params, parameter, lo, hi, x0, t, tolerance=tol,
-                               points=points, rtol=rtol, atol=atol, progress=progress)
+                               points=points, rtol=rtol, atol=atol, max_steps=max_steps,
+                               progress=progress)
         if converged is None:
             converged = np.zeros(rung.critical.shape, bool)
             used = np.full(rung.critical.shape, np.nan)
@@ -201,7 +292,7 @@ def converged_critical_values(system: CompiledSystem, params, parameter: str, lo
         if converged.all() or t * factor > max_end_time * (1 + 1e-12):
             break
         # Divergent by t implies divergent by factor·t: keep the divergent ends.
-        ok = rung.bracketed
+        ok = rung.bracketed & ~rung.failed
         bounded_end = np.where(np.asarray(rung.bounded_side) == rung.lower, lo, hi)
         new_lo = np.where(ok, np.minimum(bounded_end, rung.divergent_side), lo)
         new_hi = np.where(ok, np.maximum(bounded_end, rung.divergent_side), hi)
