@@ -6,8 +6,11 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-STATUS_ATTRS = {"units": "1", "long_name": "class of the motion", "flag_values": [0, 1, 2],
-                "flag_meanings": "settled oscillating diverged"}
+STATUS_ATTRS = {"units": "1", "long_name": "class of the motion", "flag_values": [0, 1, 2, 3],
+                "flag_meanings": "settled oscillating diverged failed", "status_of": "trajectory"}
+RUN_STATUS_ATTRS = {"units": "1", "long_name": "how the run ended", "flag_values": [0, 1, 2],
+                    "flag_meanings": "reached_end diverged failed", "status_of": "trajectory"}
+FAILED = 3
 FIXED_DEFAULTS = {"wy2": 0.0, "wz2": 0.0, "cm_alpha3": 0.0, "cm_q3": 0.0}
 
 
@@ -39,9 +42,10 @@ def _transitions(values, status):
 def sequence_dataset(case="fp1_rho", *, parameter="density", symbol="ρ", units="kg m-3",
                      start=0.1, stop=1.2, n=45, critical=0.5, kind="hopf", fp="FP1",
                      figure="fig6", panel="", fixed=None, section=True, n_samples=30,
-                     seed=0) -> xr.Dataset:
+                     seed=0, failed=()) -> xr.Dataset:
     """A projection sequence: ``kind`` "hopf" (oscillates below ``critical``), "diverge"
-    (diverges above it) or "none" (always settles)."""
+    (diverges above it) or "none" (always settles).  The values nearest those in
+    ``failed`` are runs the solver could not finish (class 3), stopped half-way."""
     rng = np.random.default_rng(seed)
     values = np.sort(np.unique(np.r_[np.linspace(start, stop, n),
                                      critical + np.array([-0.004, -0.001, 0.001, 0.004])
@@ -68,6 +72,13 @@ def sequence_dataset(case="fp1_rho", *, parameter="density", symbol="ρ", units=
             proj[i] = -0.02 * v + 1e-4 * np.sin(phase)
     if kind == "diverge":
         proj[values > critical + 0.9 * (stop - critical)] = np.nan    # fully NaN runs
+    t_stop = t_div.copy()
+    cause = np.full(values.size, "", dtype=object)
+    for v in failed:
+        i = int(np.argmin(np.abs(values - v)))
+        status[i], t_div[i], cause[i] = FAILED, np.nan, "max_steps"
+        proj[i, n_samples // 2:] = np.nan
+        t_stop[i] = t[n_samples // 2]
     lower, upper, frm, to = _transitions(values, status)
     amp = (np.nanmax(proj, 1, initial=-np.inf) - np.nanmin(proj, 1, initial=np.inf)) / 2
     amp[~np.isfinite(amp)] = np.nan
@@ -77,6 +88,8 @@ def sequence_dataset(case="fp1_rho", *, parameter="density", symbol="ρ", units=
         "status": ("value", status, STATUS_ATTRS),
         "amplitude": _var("value", amp, "deg", "half-range of the projection"),
         "t_diverged": _var("value", t_div, "s", "time of divergence"),
+        "t_stop": _var("value", t_stop, "s", "time the integration stopped"),
+        "failure": _var("value", cause, "1", "cause of the solver failure"),
         "transition_lower": _var("transition", lower, units, "lower end of the bracket"),
         "transition_upper": _var("transition", upper, units, "upper end of the bracket"),
         "transition_from": _var("transition", frm, "1", "status below"),
@@ -118,8 +131,9 @@ def fig10_sequences():
     ]
 
 
-def threshold_dataset(case="mz2_wind60", *, figure="fig10", variants=None) -> xr.Dataset:
-    """A threshold set; ``variants`` is a list of (label, claim, swept, panel, critical, unit)."""
+def threshold_dataset(case="mz2_wind60", *, figure="fig10", variants=None, lost=()) -> xr.Dataset:
+    """A threshold set; ``variants`` is a list of (label, claim, swept, panel, critical, unit).
+    The variants indexed in ``lost`` have no critical value: a checked end failed."""
     variants = variants or [("w_y2 = 60 m/s", "thr.mz2.wy60", "cm_alpha3", "a", 22.9, "rad-3"),
                             ("w_z2 = 60 m/s", "thr.mz2.wz60", "cm_alpha3", "b", 18.5, "rad-3")]
     crit = np.array([v[4] for v in variants])
@@ -129,6 +143,11 @@ def threshold_dataset(case="mz2_wind60", *, figure="fig10", variants=None) -> xr
     rng = np.random.default_rng(1)
     by_sign = crit[:, None] * (1 + 0.02 * rng.standard_normal((crit.size, signs.size)))
     unit = variants[0][5]
+    code = np.zeros(crit.size, np.int8)
+    reason = np.full(crit.size, "", dtype=object)
+    for i in lost:
+        crit[i], code[i] = np.nan, 2
+        reason[i] = f"checked end: solver failure (max_steps) at {variants[i][2]} = 80 at t = 0.4 s"
     return xr.Dataset(
         {
             "critical": _var("variant", crit, unit, "critical value"),
@@ -138,6 +157,10 @@ def threshold_dataset(case="mz2_wind60", *, figure="fig10", variants=None) -> xr
             "ladder_lower": _var(("variant", "ladder"), crit[:, None] - 1 / ladder, unit, "lower"),
             "ladder_upper": _var(("variant", "ladder"), crit[:, None] + 1 / ladder, unit, "upper"),
             "critical_by_sign": _var(("variant", "sign"), by_sign, unit, "critical by sign"),
+            "critical_status": ("variant", code, {
+                "units": "1", "long_name": "outcome of the search", "flag_values": [0, 1, 2],
+                "flag_meanings": "bracketed no_change failed", "status_of": "threshold"}),
+            "critical_reason": _var("variant", reason, "1", "why the critical value is NaN"),
             **claims([v[1] for v in variants], crit, [v[5] for v in variants]),
         },
         coords={
@@ -239,15 +262,18 @@ def hopf_claim_id(case: str) -> str:
     return "hopf.rho" if case == "fp1_rho" else f"hopf.rho.{case.split('_')[-1]}"
 
 
-def critical_dataset(*, diverge=False, near=False) -> xr.Dataset:
+def critical_dataset(*, diverge=False, near=False, failed=False) -> xr.Dataset:
     """The Fig. 12 trajectory: a wind-offset oscillation of amplitude near δc; with
-    ``near`` also the run just below the model's own threshold (``near_*``)."""
+    ``near`` also the run just below the model's own threshold (``near_*``).  With
+    ``diverge`` the run stops at t = 5 s by divergence, with ``failed`` by a solver
+    failure (``status`` 1 or 2)."""
     t = np.linspace(0, 7, 1400)
     d1 = -12 + 12 * np.cos(8.5 * t) * (1 - np.exp(-t))
     d2 = 12 * np.sin(8.5 * t) * (1 - np.exp(-t))
-    if diverge:
+    if diverge or failed:
         d1[1000:] = np.nan
         d2[1000:] = np.nan
+    status = 2 if failed else 1 if diverge else 0
     total = np.hypot(d1, d2)
     extra = {}
     if near:
@@ -266,6 +292,8 @@ def critical_dataset(*, diverge=False, near=False) -> xr.Dataset:
             "total_aoa": _var("time", total, "deg", "total angle of attack"),
             "delta_c": _var((), 25.6, "deg", "sqrt(-mz0/mz2)"),
             "delta_m": _var((), float(np.nanmax(total)) / 1.0, "deg", "oscillation amplitude"),
+            "status": ((), np.int8(status), RUN_STATUS_ATTRS),
+            "t_stop": _var((), t[999] if status else np.nan, "s", "time the run stopped"),
             **claims(["delta_c", "delta_m"], [25.6, float(np.nanmax(total))], ["deg", "deg"]),
             **extra,
         },

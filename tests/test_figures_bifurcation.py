@@ -340,3 +340,58 @@ def test_cli_draws_fig10_from_netcdf_files(tmp_path):
     base = tmp_path / "out" / "fig10"
     assert main(["-q", "figure", "fig10", "--out", str(base), *paths]) == 0
     assert_png_svg(base)
+
+
+# ----------------------------------------------------------------- solver failures
+
+FAILED_MARK = "solver failure, neither bounded nor divergent (mark at top)"
+
+
+def labelled_lines(ax) -> dict:
+    return {line.get_label(): line for line in ax.get_lines()}
+
+
+def test_failed_values_get_their_own_mark_and_legend_entry_only_when_present(tmp_path, drawn):
+    ds = sequence_dataset(failed=(0.3, 0.9))
+    failed = ds["value"].values[ds["status"].values == 3]
+    assert failed.size == 2
+    density_sequence([ds, hopf_dataset()], tmp_path / "fig6")
+    assert_png_svg(tmp_path / "fig6")
+    density_sequence([sequence_dataset()], tmp_path / "clean")
+    (ax,), (clean,) = visible_axes(drawn[0]), visible_axes(drawn[1])
+    lines = labelled_lines(ax)
+    mark = lines[FAILED_MARK]
+    assert mark.get_marker() == "X"
+    np.testing.assert_array_equal(np.sort(mark.get_xdata()), np.sort(failed))
+    assert "diverged (mark at top)" not in lines        # this sequence diverges nowhere
+    cloud = lines["failed: samples before the solver stopped"]
+    assert set(np.unique(cloud.get_xdata())) == set(failed)
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert FAILED_MARK in legend and "failed: samples before the solver stopped" in legend
+    legend = [t.get_text() for t in clean.get_legend().get_texts()]
+    assert FAILED_MARK not in labelled_lines(clean) and not any("solver" in t for t in legend)
+
+
+def test_grid_shares_the_failure_mark_and_names_a_threshold_lost_to_it(tmp_path, drawn):
+    a, b, c, d = fig10_sequences()
+    a = sequence_dataset("fp2_mz2_wy60", parameter="cm_alpha3", symbol="m_z2", units="rad-3",
+                         start=0, stop=30, critical=22.8, panel="a", fixed={"wy2": 60.0},
+                         fp="FP2", figure="fig10", kind="diverge", failed=(26.0,))
+    thresholds = [threshold_dataset(lost=(1,)), fig10_thresholds()[1]]
+    static_moment_sequences([a, b, c, d] + thresholds, tmp_path / "fig10")
+    fig = drawn[0]
+    shared = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert FAILED_MARK in shared and "diverged (mark at top)" in shared
+    panel_b = visible_axes(fig)[1]
+    assert "no critical $m_{z2}$: lost to a solver failure" in \
+        panel_b.get_legend_handles_labels()[1]
+    assert "no critical $m_{z2}$ in the bracket" not in panel_b.get_legend_handles_labels()[1]
+
+
+def test_fig12_marks_how_the_run_stopped(tmp_path, drawn):
+    critical_trajectory([critical_dataset(failed=True)], tmp_path / "failed")
+    critical_trajectory([critical_dataset(diverge=True)], tmp_path / "diverged")
+    ends = [{line.get_label(): line.get_marker() for line in visible_axes(fig)[0].get_lines()
+             if line.get_label().startswith("last point")} for fig in drawn]
+    assert ends == [{"last point before the solver failed (neither bounded nor divergent)": "s"},
+                    {"last point before divergence": "x"}]

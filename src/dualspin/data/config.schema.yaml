@@ -163,6 +163,7 @@ properties:
         properties:
           duration: {$ref: "#/$defs/positive_setting"}
           sample_interval: {$ref: "#/$defs/positive_setting"}
+          max_steps: {type: integer, minimum: 1}   # step attempts per trajectory
           cases:
             type: object
             propertyNames: {$ref: "#/$defs/case_name"}
@@ -253,6 +254,7 @@ properties:
           transient: {$ref: "#/$defs/nonnegative_setting"}
           sample_interval: {$ref: "#/$defs/positive_setting"}
           settle_tolerance: {$ref: "#/$defs/positive_setting"}
+          max_steps: {type: integer, minimum: 1}   # step attempts per trajectory
           cases:
             type: object
             propertyNames: {$ref: "#/$defs/case_name"}
@@ -285,6 +287,7 @@ properties:
           end_time: {$ref: "#/$defs/positive_setting"}
           max_end_time: {$ref: "#/$defs/positive_setting"}
           convergence: {type: number, exclusiveMinimum: 0, maximum: 1}
+          max_steps: {type: integer, minimum: 1}   # step attempts per trajectory
           cases:
             type: object
             propertyNames: {$ref: "#/$defs/case_name"}
@@ -329,6 +332,7 @@ properties:
           protocol_sample_interval: {$ref: "#/$defs/positive_setting"}
           long_duration: {$ref: "#/$defs/positive_setting"}
           cycle_steps: {type: integer, minimum: 0, maximum: 10000}
+          max_steps: {type: integer, minimum: 1}   # step attempts per trajectory
           cases:
             type: object
             propertyNames: {$ref: "#/$defs/case_name"}
@@ -355,6 +359,7 @@ properties:
         additionalProperties: false
         required: [cases]
         properties:
+          max_steps: {type: integer, minimum: 1}   # step attempts per trajectory
           cases:
             type: object
             propertyNames: {$ref: "#/$defs/case_name"}

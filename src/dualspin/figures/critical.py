@@ -6,7 +6,9 @@ with circles of radius δc (where the total static moment m_z0 + m_z2·δ² chan
 and δm (the oscillation amplitude of the total angle of attack), and (b) the total
 angle of attack δ [deg] against time [s] with horizontal lines at δc and δm.  The
 legend gives both angles beside the paper's.  A trajectory that diverged simply ends
-(its samples are NaN from there on) and has no δm.  Where the Dataset also holds the run
+(its samples are NaN from there on), with a cross at its last point, and has no δm; one
+the solver could not finish (``status`` flagged ``failed``: neither bounded nor
+divergent) ends with a black square and the legend says so.  Where the Dataset also holds the run
 just below the model's own threshold (``near_delta1``, ``near_delta2``,
 ``near_total_aoa``, ``near_delta_c``, ``near_delta_m``, ``near_cm_alpha3``), it is drawn
 as a second row: the motion the paper's Fig. 12 describes, at this model's threshold.
@@ -66,6 +68,24 @@ class _Run:
     delta_c: float
     delta_m: float
     paper_claims: tuple[str | None, str | None]
+    stop: str = ""     # how the run ended, from its status flags ("" if not recorded)
+
+
+#: Mark at the last point of a run that stopped early: marker, size, label.
+STOP_MARKS = {"diverged": ("x", 5, "last point before divergence"),
+              "failed": ("s", 4, "last point before the solver failed (neither bounded "
+                                 "nor divergent)")}
+
+
+def _stop(ds: xr.Dataset, name: str) -> str:
+    """The meaning of the status variable ``name`` (CF flags), or ``""`` without one."""
+    if name not in ds.variables:
+        return ""
+    var = ds[name]
+    meanings = str(var.attrs.get("flag_meanings", "")).split()
+    values = [int(v) for v in np.atleast_1d(var.attrs.get("flag_values", range(len(meanings))))]
+    code = int(np.asarray(var.values).ravel()[0])
+    return meanings[values.index(code)] if code in values and len(values) == len(meanings) else ""
 
 
 def _runs(ds: xr.Dataset) -> list[_Run]:
@@ -73,7 +93,8 @@ def _runs(ds: xr.Dataset) -> list[_Run]:
     model's own threshold."""
     runs = [_Run(_conditions(ds), ds["delta1"].values.astype(float),
                  ds["delta2"].values.astype(float), ds["total_aoa"].values.astype(float),
-                 scalar_value(ds, "delta_c"), scalar_value(ds, "delta_m"), ("delta_c", "delta_m"))]
+                 scalar_value(ds, "delta_c"), scalar_value(ds, "delta_m"), ("delta_c", "delta_m"),
+                 _stop(ds, "status"))]
     if all(f"near_{n}" in ds.variables for n in ("delta1", "delta2", "total_aoa")):
         near = scalar_value(ds, "near_cm_alpha3")
         title = _conditions(ds, {"cm_alpha3": near} if math.isfinite(near) else None)
@@ -81,7 +102,8 @@ def _runs(ds: xr.Dataset) -> list[_Run]:
                          ds["near_delta1"].values.astype(float),
                          ds["near_delta2"].values.astype(float),
                          ds["near_total_aoa"].values.astype(float),
-                         scalar_value(ds, "near_delta_c"), scalar_value(ds, "near_delta_m"), (None, None)))
+                         scalar_value(ds, "near_delta_c"), scalar_value(ds, "near_delta_m"), (None, None),
+                         _stop(ds, "near_status")))
     return runs
 
 
@@ -98,8 +120,9 @@ def _draw_row(ax_phase, ax_time, t: np.ndarray, run: _Run) -> None:
         ax_phase.plot(d1[ok[0]], d2[ok[0]], marker="o", ms=3.5, color="black",
                       linestyle="none", zorder=5, label="initial state")
         if ok[-1] < d1.size - 1:
-            ax_phase.plot(d1[ok[-1]], d2[ok[-1]], marker="x", ms=5, color="black",
-                          linestyle="none", zorder=5, label="last point before divergence")
+            marker, size, label = STOP_MARKS["failed" if run.stop == "failed" else "diverged"]
+            ax_phase.plot(d1[ok[-1]], d2[ok[-1]], marker=marker, ms=size, color="black",
+                          linestyle="none", zorder=5, label=label)
     theta = np.linspace(0.0, 2 * np.pi, 361)
     for radius, line, label in ((run.delta_c, DELTA_C_STYLE, label_c),
                                 (run.delta_m, DELTA_M_STYLE, label_m)):

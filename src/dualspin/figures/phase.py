@@ -3,7 +3,10 @@
 Each panel is one phase-trajectory Dataset (one study case): the path of the pitch
 and yaw angles of attack (δ1, δ2) [deg] of every run, the no-wind reference run in
 grey dashes, a cross at the equilibrium each run settles towards and a dot at the
-common initial state.  Each panel's legend sits below it, clear of the data.
+common initial state.  A run the solver could not finish (``status`` flagged
+``failed``: neither bounded nor divergent) ends in a black square, and its legend text
+says when; that entry appears only when such a run is drawn.  Each panel's legend
+sits below it, clear of the data.
 """
 
 from __future__ import annotations
@@ -11,6 +14,7 @@ from __future__ import annotations
 import math
 import os
 
+import numpy as np
 import xarray as xr
 from matplotlib.lines import Line2D
 
@@ -22,6 +26,8 @@ REQUIRED = ("delta1", "delta2", "delta1_eq", "delta2_eq", "diverged", "t_diverge
             "wy2", "wz2", "attrs:feature_point", "attrs:case")
 
 PANEL_HEIGHT = 3.6  # [inch]
+FAILED_MARK = {"marker": "s", "ms": 4, "color": "black", "linestyle": "none", "zorder": 5}
+FAILED_LABEL = "last point before the solver failed"
 
 
 def wind_label(wy2: float, wz2: float) -> str:
@@ -37,18 +43,33 @@ def wind_label(wy2: float, wz2: float) -> str:
     return "no wind"
 
 
+def _failed(ds: xr.Dataset, run: int) -> bool:
+    """Whether the solver failed on ``run`` (its ``status`` flagged ``failed``)."""
+    if "status" not in ds.variables:
+        return False
+    var = ds["status"]
+    meanings = str(var.attrs.get("flag_meanings", "")).split()
+    values = np.atleast_1d(var.attrs.get("flag_values", np.arange(len(meanings))))
+    codes = [int(v) for v, m in zip(values, meanings) if m == "failed"]
+    return int(var.values[run]) in codes
+
+
 def _run_label(ds: xr.Dataset, run: int) -> str:
-    """Legend text of one run: its wind, ``(reference)`` for run 0, and its divergence."""
+    """Legend text of one run: its wind, ``(reference)`` for run 0, how it stopped."""
     text = wind_label(float(ds.wy2[run]), float(ds.wz2[run]))
     if run == 0:
         text += " (reference)"
     if int(ds.diverged[run]) == 1:
         text += f", diverged at t = {float(ds.t_diverged[run]):.2f} s"
+    elif _failed(ds, run):
+        when = float(ds.t_stop[run]) if "t_stop" in ds.variables else math.nan
+        text += ", solver failure" + (f" at t = {when:.2f} s" if math.isfinite(when) else "")
     return text
 
 
 def _draw_panel(ax, ds: xr.Dataset) -> None:
     """Trajectories δ2 against δ1 [deg] of every run and each run's equilibrium [deg]."""
+    any_failed = False
     for run in range(ds.sizes["run"]):
         if run == 0:
             kw = {"color": style.REFERENCE_GREY, "linestyle": "--", "zorder": 1}
@@ -60,6 +81,12 @@ def _draw_panel(ax, ds: xr.Dataset) -> None:
                 mec="black", mew=0.6, color=kw["color"], linestyle="none", zorder=4)
         ax.plot(float(ds.delta1[run, 0]), float(ds.delta2[run, 0]), marker="o", ms=3.5,
                 color="black", linestyle="none", zorder=4)
+        if _failed(ds, run):
+            d1, d2 = ds.delta1[run].values, ds.delta2[run].values
+            ok = np.flatnonzero(np.isfinite(d1) & np.isfinite(d2))
+            if ok.size:
+                ax.plot(d1[ok[-1]], d2[ok[-1]], **FAILED_MARK)
+                any_failed = True
     ax.set_xlabel(r"pitch angle of attack $\delta_1$ [deg]")
     ax.set_ylabel(r"yaw angle of attack $\delta_2$ [deg]")
     ax.set_title(f"{ds.attrs['feature_point']}, case {ds.attrs['case']}")
@@ -68,6 +95,8 @@ def _draw_panel(ax, ds: xr.Dataset) -> None:
                        linestyle="none", label="equilibrium"),
                 Line2D([], [], marker="o", ms=3.5, color="black", linestyle="none",
                        label="initial state")]
+    if any_failed:
+        handles.append(Line2D([], [], label=FAILED_LABEL, **FAILED_MARK))
     ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncols=2)
 
 

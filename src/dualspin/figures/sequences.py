@@ -4,8 +4,11 @@ A projection sequence (paper §4.2) shows, for every value of a swept parameter 
 axis, in the parameter's unit), the samples of one state component — δ1 [deg] —
 taken at a fixed interval after the transient (y axis): one point where the motion
 settles, a vertical spread where it keeps oscillating.  Samples are coloured by the
-class the study gave the run (settled / oscillating / diverged); a run that diverged
-gets a mark at the top of the panel, since its samples stop (NaN) at divergence.
+class the study gave the run (settled / oscillating / diverged / failed); a run that
+diverged gets a triangle at the top of the panel, since its samples stop (NaN) at
+divergence, and a run the solver could not finish (class ``failed``: step size
+underflow or ``max_steps``; neither bounded nor divergent) a black cross there, its
+samples before the stop in grey.  Each mark has a legend entry only when present.
 Poincaré-section crossings, where the Dataset has them, are drawn as open grey rings.
 
 Marks on the sequence:
@@ -16,7 +19,8 @@ Marks on the sequence:
   matched to the sequence by case name) and the paper's ρ ≈ 0.5 kg/m³ (dotted);
 * Figs. 10 and 11: the critical value found by bisection (threshold study, matched by
   panel and swept parameter), the range of that value over the 16 sign patterns of the
-  initial state (light band), and the paper's value (dotted).
+  initial state (light band), and the paper's value (dotted); a critical value lost to
+  a solver failure is said so in the legend.
 
 Inputs are study Datasets in any order: projection sequences (variable
 ``projection``), hopf analyses (``hopf_density``) and thresholds (``critical`` over
@@ -43,9 +47,16 @@ __all__ = ["density_sequence", "wind_density_sequences", "wind_sequence",
 REQUIRED = ("value", "projection", "status", "attrs:parameter")
 THRESHOLD_REQUIRED = ("critical",)
 
-DEFAULT_STATUS = {0: "settled", 1: "oscillating", 2: "diverged"}
+DEFAULT_STATUS = {0: "settled", 1: "oscillating", 2: "diverged", 3: "failed"}
 STATUS_COLOURS = {"settled": style.OKABE_ITO[0], "oscillating": style.OKABE_ITO[2],
-                  "diverged": style.OKABE_ITO[1]}
+                  "diverged": style.OKABE_ITO[1], "failed": style.REFERENCE_GREY}
+#: Legend labels of the point clouds of stopped runs, by class.
+STOPPED_LABELS = {"diverged": "diverged: samples before divergence",
+                  "failed": "failed: samples before the solver stopped"}
+#: The marks at the top of the panel for stopped runs: label, marker, colour.
+TOP_MARKS = {"diverged": ("diverged (mark at top)", "v", style.OKABE_ITO[1]),
+             "failed": ("solver failure, neither bounded nor divergent (mark at top)", "X",
+                        "black")}
 MARK_COLOUR = style.OKABE_ITO[3]
 PAPER_LINE = {"color": "black", "linestyle": ":", "lw": 1.1, "zorder": 4}
 TRANSITION_LINE = {"color": "0.3", "linestyle": "--", "lw": 0.7, "zorder": 2}
@@ -58,7 +69,7 @@ PARAMETER_NAMES = {"density": "air density", "wy2": "vertical wind speed",
 PAPER_HOPF_CLAIM = "hopf.rho"
 
 #: Legend labels of the markers that mean the same on every panel.
-GENERIC_LABELS = ("diverged: samples before divergence", "diverged (mark at top)",
+GENERIC_LABELS = (*STOPPED_LABELS.values(), *(mark[0] for mark in TOP_MARKS.values()),
                   "Poincaré-section crossings")
 OUTSIDE = ", off the axis"
 X_MARGIN = 0.03               # of the swept range, on each side
@@ -137,7 +148,8 @@ def panel_thresholds(sequence: xr.Dataset, thresholds: list[xr.Dataset]):
 
 
 def _status_names(ds: xr.Dataset) -> dict[int, str]:
-    """Status code -> meaning, from the CF flag attributes (settled/oscillating/diverged)."""
+    """Status code -> meaning, from the CF flag attributes (settled/oscillating/diverged/
+    failed; outputs without the fourth class have three)."""
     attrs = ds["status"].attrs
     values = np.atleast_1d(attrs.get("flag_values", list(DEFAULT_STATUS)))
     meanings = str(attrs.get("flag_meanings", " ".join(DEFAULT_STATUS.values()))).split()
@@ -185,16 +197,15 @@ def _draw_cloud(ax, ds: xr.Dataset, names: dict[int, str]) -> None:
         xs, ys = np.repeat(x[sel], y.shape[1]), y[sel].ravel()
         ok = np.isfinite(xs) & np.isfinite(ys)
         if ok.any():
-            label = "diverged: samples before divergence" if name == "diverged" else name
             ax.plot(xs[ok], ys[ok], linestyle="none", marker="o", ms=1.3, mew=0,
-                    color=STATUS_COLOURS.get(name, "black"), zorder=3, label=label,
-                    rasterized=n_points > RASTER_POINTS)
-    diverged = [c for c, n in names.items() if n == "diverged"]
-    sel = np.isin(status, diverged) & np.isfinite(x)
-    if sel.any():
-        ax.plot(x[sel], np.full(int(sel.sum()), 0.965), transform=ax.get_xaxis_transform(),
-                linestyle="none", marker="v", ms=3.0, mew=0, zorder=5,
-                color=STATUS_COLOURS["diverged"], label="diverged (mark at top)")
+                    color=STATUS_COLOURS.get(name, "black"), zorder=3,
+                    label=STOPPED_LABELS.get(name, name), rasterized=n_points > RASTER_POINTS)
+    for name, (label, marker, colour) in TOP_MARKS.items():
+        sel = np.isin(status, [c for c, n in names.items() if n == name]) & np.isfinite(x)
+        if sel.any():
+            ax.plot(x[sel], np.full(int(sel.sum()), 0.965), transform=ax.get_xaxis_transform(),
+                    linestyle="none", marker=marker, ms=3.0, mew=0, zorder=5, color=colour,
+                    label=label)
 
 
 def _draw_transitions(ax, ds: xr.Dataset, names: dict[int, str], unit: str) -> None:
@@ -270,6 +281,9 @@ def _draw_thresholds(ax, marks, symbol: str, unit: str, span: tuple[float, float
             ax.axvline(crit, color=MARK_COLOUR, lw=1.2, zorder=4,
                        label=f"critical {symbol} = {fmt(crit)}{suffix}, bisection{note}"
                              + _where(crit, span))
+        elif _search_failed(ds, i):
+            ax.plot([], [], color=MARK_COLOUR, lw=1.2,
+                    label=f"no critical {symbol}: lost to a solver failure")
         else:
             ax.plot([], [], color=MARK_COLOUR, lw=1.2, label=f"no critical {symbol} in the bracket")
         claims = _strings(ds, "claim_id", ds.sizes["variant"], "")
@@ -277,6 +291,18 @@ def _draw_thresholds(ax, marks, symbol: str, unit: str, span: tuple[float, float
         if math.isfinite(paper):
             ax.axvline(paper, label=f"paper: {paper:g}{suffix}" + _where(paper, span),
                        **PAPER_LINE)
+
+
+def _search_failed(ds: xr.Dataset, i: int) -> bool:
+    """Whether variant ``i``'s threshold search was stopped by a solver failure
+    (``critical_status`` flagged ``failed``)."""
+    if "critical_status" not in ds.variables:
+        return False
+    var = ds["critical_status"]
+    meanings = str(var.attrs.get("flag_meanings", "")).split()
+    values = np.atleast_1d(var.attrs.get("flag_values", np.arange(len(meanings))))
+    codes = [int(v) for v, m in zip(values, meanings) if m == "failed"]
+    return bool(codes) and int(np.atleast_1d(var.values)[i]) in codes
 
 
 def _is_generic(label: str) -> bool:

@@ -10,24 +10,37 @@ angle of attack over the window; NaN when the motion diverges).  Because the
 threshold of this model need not equal the paper's, it also brackets the model's own
 critical m_z2 at the same wind and end time, and reports δm for the largest bounded
 m_z2 of that bracket: the paper's statement is about the motion *near the threshold*.
+
+How each run ended is kept (``status``, ``near_status``: reached the end, diverged, or
+the solver failed, with the stop time), and so is every run of the threshold search
+(the ``run`` dimension).  A solver failure (step size underflow, or the optional
+setting ``max_steps`` reached) gives no δm; a threshold the search could not
+establish is NaN with its reason (``threshold_reason``) and the run below it is then
+not integrated (``near_status`` = not_integrated).
 """
 
 from __future__ import annotations
+
+import warnings
 
 import numpy as np
 import xarray as xr
 
 from .. import config as cfg
 from ..engine.batch import integrate_batch
+from ..engine.outcomes import DIVERGED, FAILED, REACHED_END, failure_causes
 from ..engine.thresholds import critical_values
 from ..model import total_angle_of_attack
 from ..model.compiled import parameter_vector
+from . import outcomes
 from .common import DEG, ClaimSet, attrs, case_parameters, rocket_compiled_system
 
 __all__ = ["critical_trajectory"]
 
 #: Relative tolerance of the model's own threshold bracket.
 THRESHOLD_TOLERANCE = 1e-4
+#: ``near_status`` of the run below the model's threshold when there is no threshold.
+NOT_INTEGRATED = 3
 
 
 def critical_trajectory(slice_: dict, progress=None) -> xr.Dataset:
@@ -40,25 +53,41 @@ def critical_trajectory(slice_: dict, progress=None) -> xr.Dataset:
         raise cfg.ConfigError(f"case {slice_['study']['case']!r}: needs cm_alpha < 0 and "
                               f"cm_alpha3 > 0 for delta_c to exist (have {p.cm_alpha}, {p.cm_alpha3})")
     system = rocket_compiled_system()
-    bound = cfg.divergence_bound(slice_)
+    bound = outcomes.detection_bound(slice_)
     x0 = cfg.initial_state(slice_)
     pv = parameter_vector(p, bound)
+    max_steps = outcomes.max_steps(slice_)
 
     crit = critical_values(system, pv, "cm_alpha3", 0.0, 4.0 * p.cm_alpha3, x0, duration,
-                           tolerance=THRESHOLD_TOLERANCE * p.cm_alpha3)
-    near = pv.copy()
-    near[system.parameter_index("cm_alpha3")] = crit.bounded_side[0]
-    sol = integrate_batch(system, np.stack([pv, near]), x0, duration, sample_interval=dt)
-    state = sol.samples
+                           tolerance=THRESHOLD_TOLERANCE * p.cm_alpha3, max_steps=max_steps)
+    runs = [pv]
+    if np.isfinite(crit.bounded_side[0]):
+        near = pv.copy()
+        near[system.parameter_index("cm_alpha3")] = crit.bounded_side[0]
+        runs.append(near)
+    sol = integrate_batch(system, np.stack(runs), x0, duration, sample_interval=dt,
+                          max_steps=max_steps)
+    missing = 2 - len(runs)
+    state = np.concatenate([sol.samples, np.full((missing,) + sol.samples.shape[1:], np.nan)])
+    status = np.concatenate([sol.status, np.full(missing, NOT_INTEGRATED, np.int8)])
+    t_stop = np.concatenate([np.where(sol.status != REACHED_END, sol.final_time, np.nan),
+                             np.full(missing, np.nan)])
+    cause = failure_causes(sol, max_steps)[0]
     total = total_angle_of_attack(state[..., 0], state[..., 1]) * DEG
-    with np.errstate(all="ignore"):
-        delta_m = np.where(sol.diverged, np.nan, np.nanmax(total, axis=1))
+    with warnings.catch_warnings():       # a run stopped at once, or not integrated
+        warnings.simplefilter("ignore", RuntimeWarning)
+        delta_m = np.where(status == REACHED_END, np.nanmax(total, axis=1), np.nan)
     delta_c = float(np.sqrt(-p.cm_alpha / p.cm_alpha3) * DEG)
     delta_c_near = float(np.sqrt(-p.cm_alpha / crit.bounded_side[0]) * DEG)
+    t_div = t_stop[0] if status[0] == DIVERGED else np.nan
+    if status[0] == DIVERGED:
+        outcome = f"diverged at t = {t_stop[0]:.3f} s"
+    elif status[0] == FAILED:
+        outcome = f"solver failure ({cause}) at t = {t_stop[0]:.3f} s"
+    else:
+        outcome = f"bounded, delta_m = {delta_m[0]:.3f} deg"
     if progress:
-        status = (f"diverged at t = {sol.t_diverged[0]:.3f} s" if sol.diverged[0]
-                  else f"bounded, delta_m = {delta_m[0]:.3f} deg")
-        progress(f"m_z2 = {p.cm_alpha3:g}: {status}; model threshold in "
+        progress(f"m_z2 = {p.cm_alpha3:g}: {outcome}; model threshold in "
                  f"[{crit.lower[0]:.5g}, {crit.upper[0]:.5g}]")
 
     ds = xr.Dataset(
@@ -75,30 +104,52 @@ def critical_trajectory(slice_: dict, progress=None) -> xr.Dataset:
             "near_total_aoa": ("time", total[1],
                                attrs("total angle of attack just below the model's threshold", "deg")),
             "delta_c": ((), delta_c, attrs("angle where the total static moment changes sign", "deg")),
-            "delta_m": ((), delta_m[0], attrs("largest total angle of attack (NaN if divergent)", "deg")),
+            "delta_m": ((), delta_m[0], attrs("largest total angle of attack (NaN unless the run reached its end)", "deg")),
             "near_cm_alpha3": ((), crit.bounded_side[0],
                                attrs("largest bounded m_z2 of the model's threshold bracket", "rad-3")),
             "near_delta_c": ((), delta_c_near, attrs("delta_c at near_cm_alpha3", "deg")),
             "near_delta_m": ((), delta_m[1], attrs("largest total angle of attack at near_cm_alpha3", "deg")),
-            "diverged": ((), np.int8(sol.diverged[0]), attrs("1 if the configured case diverged", "1")),
-            "t_diverged": ((), sol.t_diverged[0], attrs("time of divergence (NaN if bounded)", "s")),
+            "diverged": ((), np.int8(status[0] == DIVERGED),
+                         attrs("1 if the configured case diverged (not if the solver failed)", "1")),
+            "t_diverged": ((), t_div, attrs("time of divergence (NaN unless diverged)", "s")),
+            "status": outcomes.trajectory_status((), status[0], "how the configured run ended"),
+            "t_stop": ((), t_stop[0], attrs("time the configured run stopped (divergence or "
+                                            "solver failure; NaN if it reached the end)", "s")),
+            "near_status": ((), status[1], {
+                "long_name": "how the run just below the model's own threshold ended",
+                "units": "1", "status_of": "trajectory",
+                "flag_values": np.array([*outcomes.TRAJECTORY_FLAGS["flag_values"],
+                                         NOT_INTEGRATED], np.int8),
+                "flag_meanings": outcomes.TRAJECTORY_FLAGS["flag_meanings"] + " not_integrated"}),
+            "near_t_stop": ((), t_stop[1], attrs("time the run below the threshold stopped "
+                                                 "(NaN if it reached the end)", "s")),
+            "threshold_reason": outcomes.reasons((), crit.reason[0], "why the model's own "
+                                                 "threshold is NaN (empty where it is a number)"),
+            **outcomes.run_log([(crit, {})], "rad-3", {}),
         },
         coords={"time": ("time", sol.sample_time, attrs("time since the wind step", "s"))},
         attrs={"feature_point": spec["feature_point"], "case": slice_["study"]["case"],
                "figure": spec.get("figure", ""), "cm_alpha3": p.cm_alpha3, "wy2": p.wy2,
                "wz2": p.wz2, "initial_state": str(x0.tolist()),
                "threshold_lower": crit.lower[0], "threshold_upper": crit.upper[0],
-               "integrator": "dualspin batch DOP853, rtol 1e-10, atol 1e-12"},
+               "integrator": "dualspin batch DOP853, rtol 1e-10, atol 1e-12",
+               "max_steps": max_steps,
+               "divergence_margin_rad": outcomes.DETECTION_MARGIN},
     )
     claims = ClaimSet()
     claims.add("delta_c", delta_c, "deg", note=f"sqrt(-m_z0/m_z2) with m_z0 = {p.cm_alpha:g}, "
                                                 f"m_z2 = {p.cm_alpha3:g}")
     claims.add("delta_m", delta_m[0], "deg", passed=None if np.isfinite(delta_m[0]) else False,
-               note=(f"diverged at t = {sol.t_diverged[0]:.3f} s: this model's critical m_z2 at "
-                     f"this wind is {crit.critical[0]:.4g} (< {p.cm_alpha3:g})"
-                     if sol.diverged[0] else f"largest total angle of attack over {duration:g} s"))
+               note=(f"{outcome}: this model's critical m_z2 at this wind is "
+                     f"{crit.critical[0]:.4g} (< {p.cm_alpha3:g})" if status[0] == DIVERGED else
+                     f"{outcome}: no amplitude over the window" if status[0] == FAILED else
+                     f"largest total angle of attack over {duration:g} s"))
     claims.add("delta_m.near_threshold", delta_m[1], "deg",
                passed=None if np.isfinite(delta_m[1]) else False,
-               note=f"largest total angle of attack at m_z2 = {crit.bounded_side[0]:.5g}, the bounded "
-                    f"end of this model's threshold bracket (delta_c there = {delta_c_near:.3f} deg)")
+               note=(f"largest total angle of attack at m_z2 = {crit.bounded_side[0]:.5g}, the "
+                     f"bounded end of this model's threshold bracket (delta_c there = "
+                     f"{delta_c_near:.3f} deg)" if status[1] != NOT_INTEGRATED else
+                     f"this model's threshold is not known: {crit.reason[0]}")
+               + (f"; that run ended: solver failure at t = {t_stop[1]:.3f} s"
+                  if status[1] == FAILED else ""))
     return xr.merge([ds, claims.to_dataset()], combine_attrs="override")

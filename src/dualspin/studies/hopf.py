@@ -11,7 +11,10 @@ continued by shooting (Floquet multipliers give their stability) through any fol
 Beside the rigorous answer the study runs the paper's own protocol at the density of
 its Fig. 7: the 7-s window from the configured initial state, the transient dropped,
 sampled at the paper's interval; and a long run from the same state, to see where the
-motion actually goes.
+motion actually goes.  How that run ended is kept (``long_status``: reached the end,
+diverged, or the solver failed — step size underflow, or the optional setting
+``max_steps`` reached — with the stop time ``long_t_stop``); a run that failed inside
+the paper's window gives no protocol amplitude.
 """
 
 from __future__ import annotations
@@ -27,8 +30,10 @@ from ..engine import NewtonError, continue_equilibrium, newton_equilibrium, osci
 from ..engine.batch import integrate_batch, sample_grid
 from ..engine.hopf import (HopfError, detect_hopf, eigenvalues_along_branch,
                            hopf_points_on_branch)
+from ..engine.outcomes import DIVERGED, FAILED, failure_causes
 from ..engine.periodic import ShootingError, continue_cycles_from_hopf
 from ..model.compiled import parameter_vector
+from . import outcomes
 from .common import (DEG, ClaimSet, attrs, case_parameters, parameter_grid,
                      rocket_compiled_system, rocket_system)
 
@@ -99,16 +104,19 @@ def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
     dt_paper = float(settings["protocol_sample_interval"]["value"])
     t_long = float(settings["long_duration"]["value"])
     x0 = cfg.initial_state(slice_)
-    pv = parameter_vector(p.replace(density=rho_p), bound)
+    pv = parameter_vector(p.replace(density=rho_p), outcomes.detection_bound(slice_))
     csys = rocket_compiled_system()
     # One run serves all three views: the long run, and within its first seconds the
     # dense portrait and the paper's stroboscopic samples.
     portrait_time = sample_grid(PORTRAIT_DT, 0.0, t_win)
     strobe_time = sample_grid(dt_paper, t_tr, t_win)
+    max_steps = outcomes.max_steps(slice_)
     long = integrate_batch(csys, pv, x0, t_long, sample_interval=LONG_DT,
-                           save_times=np.concatenate([portrait_time, strobe_time]))
+                           save_times=np.concatenate([portrait_time, strobe_time]),
+                           max_steps=max_steps)
     portrait, strobe = long.saved[0, :portrait_time.size], long.saved[0, portrait_time.size:]
-    amp_protocol = _half_range(strobe[:, 0]) * DEG
+    failed_in_window = long.status[0] == FAILED and long.final_time[0] < t_win
+    amp_protocol = math.nan if failed_in_window else _half_range(strobe[:, 0]) * DEG
     tail = long.sample_time >= t_long - LONG_TAIL
     amp_long = math.nan if long.diverged[0] else _half_range(long.samples[0, tail, 0]) * DEG
     x_eq_p, _ = newton_equilibrium(system, p.replace(density=rho_p), branch.state[0])
@@ -120,7 +128,7 @@ def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
     ds = _dataset(rho, branch, modes, hopf, cycles, portrait_time, portrait, long, rho_p,
                   amp_protocol, amp_long, spec, case, x0)
     claims = _claims(spec.get("claims", {}), hopf, cycles, rho_p, amp_protocol, amp_long, lam_p,
-                     t_win, t_tr, dt_paper, t_long, long)
+                     t_win, t_tr, dt_paper, t_long, long, failure_causes(long, max_steps)[0])
     if "wind_shift" in spec.get("claims", {}):
         shift = (hopf.value / calm_hopf.value - 1.0) if hopf and calm_hopf else math.nan
         claims.add(spec["claims"]["wind_shift"], shift, "1",
@@ -145,7 +153,7 @@ def _cycle_amplitude_at(cycles, rho_p: float) -> tuple[float, str]:
 
 
 def _claims(wanted, hopf, cycles, rho_p, amp_protocol, amp_long, lam_p, t_win, t_tr, dt_paper,
-            t_long, long) -> ClaimSet:
+            t_long, long, cause="") -> ClaimSet:
     claims = ClaimSet()
     if "hopf_point" in wanted:
         if hopf is None:
@@ -173,7 +181,9 @@ def _claims(wanted, hopf, cycles, rho_p, amp_protocol, amp_long, lam_p, t_win, t
                    f"of {cycles.amplitude[k, 0] * DEG:.3g} deg by rho = {cycles.parameter[k]:.5g}")
         else:
             cyc = "no cycles were continued"
-        end = (f"diverged at t = {long.t_diverged[0]:.4g} s" if long.diverged[0] else
+        end = (f"diverged at t = {long.final_time[0]:.4g} s" if long.status[0] == DIVERGED else
+               f"solver failure ({cause}) at t = {long.final_time[0]:.4g} s"
+               if long.status[0] == FAILED else
                f"half-range over the last {LONG_TAIL:g} s of a {t_long:g}-s run")
         claims.add(wanted["cycle_amplitude"], amp_long, "deg",
                    passed=None if np.isfinite(amp_long) else False,
@@ -192,10 +202,14 @@ def _claims(wanted, hopf, cycles, rho_p, amp_protocol, amp_long, lam_p, t_win, t
                     f"({cycles.stop_reason})" if cycles is not None else "no cycles continued"))
     if "protocol_amplitude" in wanted:
         lasting = np.isfinite(amp_long) and amp_long >= 0.5 * amp_protocol
+        lost = long.status[0] == FAILED and not np.isfinite(amp_protocol)
         claims.add(wanted["protocol_amplitude"], amp_protocol, "deg",
+                   passed=False if lost else None,
                    note=f"half-range of delta1 sampled every {dt_paper:.4g} s between {t_tr:g} s "
                         f"and {t_win:g} s; "
-                        + ("the long run keeps an oscillation of this size" if lasting else
+                        + (f"none: solver failure ({cause}) at t = {long.final_time[0]:.4g} s "
+                           "inside the window" if lost else
+                           "the long run keeps an oscillation of this size" if lasting else
                            f"a transient: {amp_long:.3g} deg are left after {t_long:g} s"))
     return claims
 
@@ -237,6 +251,12 @@ def _dataset(rho, branch, modes, hopf, cycles, portrait_time, portrait, long, rh
         "amplitude_protocol": ((), amp_protocol,
                                attrs("half-range of delta1 in the paper's window, its sampling", "deg")),
         "amplitude_long": ((), amp_long, attrs("half-range of delta1 at the end of the long run", "deg")),
+        "long_status": outcomes.trajectory_status((), long.status[0],
+                                                  "how the run at the portrait density ended"),
+        "long_t_stop": outcomes.stop_time((), long.status[0], long.final_time[0],
+                                          "time the run at the portrait density stopped "
+                                          "(divergence or solver failure; NaN if it reached "
+                                          "the end)"),
     }
     coords = {
         "density": ("density", rho, attrs("air density rho", "kg m-3")),

@@ -3,7 +3,10 @@
 Every run starts from the configured initial state with the wind present from t = 0.
 Besides the sampled state the study stores, per run, the equilibrium the motion
 settles towards, the centre (mid-range) and half-range of δ1 and δ2 over the whole
-window (the quantities the paper reads off its figure), and the divergence status.
+window (the quantities the paper reads off its figure), and how the run ended
+(``status``: reached the end, diverged, or the solver failed — step size underflow,
+or the optional setting ``max_steps`` reached — with the stop time ``t_stop``).  A
+failed run covers only part of the window, so its centre and half-range are NaN.
 
 When a case varies a single wind component, the study states the paper's readings of
 Fig. 3 as claims on the angle that component acts on (δ1 for w_y2, δ2 for w_z2):
@@ -24,8 +27,10 @@ import xarray as xr
 from .. import config as cfg
 from ..engine import NewtonError, newton_equilibrium
 from ..engine.batch import integrate_batch
+from ..engine.outcomes import DIVERGED, FAILED
 from ..model import total_angle_of_attack
 from ..model.compiled import parameter_vector
+from . import outcomes
 from .common import DEG, ClaimSet, attrs, parameters_from_slice, rocket_compiled_system, rocket_system
 
 __all__ = ["phase_trajectories"]
@@ -44,8 +49,11 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
     system = rocket_system(bound)
 
     params = [parameters_from_slice(slice_, **wind) for wind in winds]
-    pv = np.stack([parameter_vector(p, bound) for p in params])
-    sol = integrate_batch(rocket_compiled_system(), pv, x0, t_end, sample_interval=dt)
+    pv = np.stack([parameter_vector(p, outcomes.detection_bound(slice_)) for p in params])
+    max_steps = outcomes.max_steps(slice_)
+    sol = integrate_batch(rocket_compiled_system(), pv, x0, t_end, sample_interval=dt,
+                          max_steps=max_steps)
+    diverged, failed = sol.status == DIVERGED, sol.status == FAILED
     eq = []
     for k, (wind, p) in enumerate(zip(winds, params)):
         try:
@@ -54,7 +62,9 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
             x_eq = np.full(4, np.nan)   # no equilibrium near the origin: recorded as NaN
         eq.append(x_eq)
         if progress:
-            status = (f"diverged at t = {sol.t_diverged[k]:.3f} s" if sol.diverged[k] else "bounded")
+            status = (f"diverged at t = {sol.final_time[k]:.3f} s" if diverged[k] else
+                      f"solver failure at t = {sol.final_time[k]:.3f} s" if failed[k] else
+                      "bounded")
             progress(f"run {k + 1}/{len(winds)} wy2={wind['wy2']:g} wz2={wind['wz2']:g} m/s: {status}")
 
     time = sol.sample_time
@@ -64,6 +74,7 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
     with np.errstate(all="ignore"):
         centre = np.stack([(np.nanmax(a, axis=1) + np.nanmin(a, axis=1)) / 2 for a in (d1, d2)], -1)
         half_range = np.stack([(np.nanmax(a, axis=1) - np.nanmin(a, axis=1)) / 2 for a in (d1, d2)], -1)
+    centre[failed], half_range[failed] = np.nan, np.nan
     ds = xr.Dataset(
         {
             "delta1": (("run", "time"), d1, attrs("pitch angle of attack delta1", "deg")),
@@ -77,10 +88,12 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
             "centre": (("run", "angle"), centre, attrs("mid-range of the angle over the window", "deg")),
             "half_range": (("run", "angle"), half_range,
                            attrs("half of the range of the angle over the window", "deg")),
-            "diverged": ("run", sol.diverged.astype(np.int8),
+            "diverged": ("run", diverged.astype(np.int8),
                          attrs("1 if the total angle of attack exceeded the bound", "1")),
-            "t_diverged": ("run", sol.t_diverged,
-                           attrs("time of divergence (NaN if bounded)", "s")),
+            "t_diverged": ("run", np.where(diverged, sol.final_time, np.nan),
+                           attrs("time of divergence (NaN unless diverged)", "s")),
+            "status": outcomes.trajectory_status("run", sol.status, "how the run ended"),
+            "t_stop": outcomes.stop_time("run", sol.status, sol.final_time),
         },
         coords={
             "time": ("time", time, attrs("time since the wind step", "s")),
@@ -91,7 +104,9 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
         },
         attrs={"feature_point": spec["feature_point"], "case": slice_["study"]["case"],
                "initial_state": str(x0.tolist()),
-               "integrator": "dualspin batch DOP853, rtol 1e-10, atol 1e-12"},
+               "integrator": "dualspin batch DOP853, rtol 1e-10, atol 1e-12",
+               "max_steps": max_steps,
+               "divergence_margin_rad": outcomes.DETECTION_MARGIN},
     )
     claims = _single_component_claims(slice_["study"]["case"], winds, centre, half_range)
     return xr.merge([ds, claims.to_dataset()], combine_attrs="override") if claims.ids else ds

@@ -1,4 +1,4 @@
-"""Figs. 6, 8–11: phase trajectory projection sequences over one parameter (PAPER.md §4.2).
+"""Figs. 6, 8–11: phase trajectory projection sequences over one parameter (§4.2; docs/protocols.md, 'Projection sequences').
 
 A case sweeps one model parameter from ``sweep.start`` to ``sweep.stop`` in steps of
 ``sweep.step``, with the feature point's other parameters (and the case's ``fixed``
@@ -6,17 +6,24 @@ overrides) held.  Every trajectory starts from the configured initial state with
 wind present from t = 0; after ``transient`` the projected angle is sampled every
 ``sample_interval`` (the paper: every 50th of 3000 points over 7 s).  Where the class
 of the motion (settled / oscillating / diverged) changes, the step is refined by
-bisection down to ``sweep.refine``.  The Poincaré variant records the projected angle
-where it peaks (the section dδ_j/dt = 0 crossed downwards): one point per turn of a
-limit cycle, the shrinking envelope of a decaying motion.
+bisection down to ``sweep.refine``.  A run the solver could not finish (step size
+underflow, or the optional setting ``max_steps`` reached) is of a fourth class,
+``failed``: kept with its stop time and cause, never counted as divergent, and a
+change to or from it is reported but not refined (``docs/protocols.md``).  The
+Poincaré variant records the projected angle where it peaks (the section dδ_j/dt = 0
+crossed downwards): one point per turn of a limit cycle, the shrinking envelope of a
+decaying motion.
 
 Claims a case may state (``claims`` in the configuration):
 
 * ``onset`` — the largest parameter value at which the projection stops being a point
   (the boundary settled ↔ oscillating nearest the end of the sweep);
-* ``divergence`` — the boundary between bounded and divergent motion nearest the
-  bounded end of the sweep (the paper's reading of its Figs. 10–11);
-* ``no_divergence`` — a check that no value of the sweep diverges.
+* ``divergence`` — the boundary between bounded (settled or oscillating) and divergent
+  motion nearest the bounded end of the sweep (the paper's reading of its Figs. 10–11);
+  NaN when a failed run lies between that end and the boundary, since a divergence
+  could hide behind it;
+* ``no_divergence`` — a check that no value of the sweep diverges; it fails when any
+  value failed, since those runs show nothing either way.
 """
 
 from __future__ import annotations
@@ -25,10 +32,12 @@ import numpy as np
 import xarray as xr
 
 from .. import config as cfg
-from ..engine.sequences import DIVERGED, OSCILLATING, SETTLED, STATUS_MEANINGS, projection_sequence
+from ..engine.sequences import (DIVERGED, FAILED, OSCILLATING, SETTLED, STATUS_MEANINGS,
+                                projection_sequence)
 from ..model import FIELD_SPECS, PAPER_SYMBOLS
 from ..model.compiled import (parameter_vector, rocket_delta1_rate_compiled,
                               rocket_delta2_rate_compiled)
+from . import outcomes
 from .common import (DEG, ClaimSet, attrs, case_parameters, parameter_grid,
                      rocket_compiled_system)
 
@@ -55,9 +64,10 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
     component = spec["component"]
     scale, unit = DEG, "deg"                     # the schema allows angles only
     settle = settings["settle_tolerance"]["value"] / DEG
+    max_steps = outcomes.max_steps(slice_)
 
     p = case_parameters(slice_, spec.get("fixed"))
-    pv = parameter_vector(p, cfg.divergence_bound(slice_))
+    pv = parameter_vector(p, outcomes.detection_bound(slice_))
     x0 = cfg.initial_state(slice_)
     values = parameter_grid(sweep["start"], sweep["stop"], sweep["step"])
     if progress:
@@ -67,7 +77,8 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
         rocket_compiled_system(), pv, name, values, x0, component=component, t_end=duration,
         transient=transient, sample_interval=interval, settle_tolerance=settle,
         refine_tolerance=sweep["refine"], section=SECTIONS[component],
-        section_direction=-1, max_crossings=MAX_CROSSINGS, progress=progress)
+        section_direction=-1, max_crossings=MAX_CROSSINGS, max_steps=max_steps,
+        progress=progress)
     if progress:
         counts = {m: int(np.sum(seq.status == k)) for k, m in enumerate(STATUS_MEANINGS)}
         progress(f"{seq.values.size} values after {seq.rounds} refinement round(s): {counts}")
@@ -82,13 +93,19 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
                               unit)),
             "status": ("value", seq.status,
                        {"long_name": "class of the motion", "units": "1",
-                        "flag_values": np.array([SETTLED, OSCILLATING, DIVERGED], np.int8),
-                        "flag_meanings": " ".join(STATUS_MEANINGS)}),
+                        "flag_values": np.array([SETTLED, OSCILLATING, DIVERGED, FAILED],
+                                                np.int8),
+                        "flag_meanings": " ".join(STATUS_MEANINGS), "status_of": "trajectory"}),
             "amplitude": ("value", seq.amplitude * scale,
                           attrs(f"half-range of {component} after the transient", unit)),
             "centre": ("value", seq.centre * scale,
                        attrs(f"mid-range of {component} after the transient", unit)),
-            "t_diverged": ("value", seq.t_diverged, attrs("time of divergence (NaN if bounded)", "s")),
+            "t_diverged": ("value", seq.t_diverged, attrs("time of divergence (NaN unless diverged)", "s")),
+            "t_stop": ("value", seq.t_stop,
+                       attrs("time the integration stopped (divergence or solver failure; NaN "
+                             "if it reached the end)", "s")),
+            "failure": outcomes.reasons("value", seq.failure,
+                                        "cause of the solver failure (empty unless failed)"),
             "transition_lower": ("transition", np.array([t.lower for t in trans]),
                                  attrs("lower end of a bracket where the class changes", sweep["unit"])),
             "transition_upper": ("transition", np.array([t.upper for t in trans]),
@@ -117,6 +134,8 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
             "refine_tolerance": sweep["refine"], "refined": int(seq.refined),
             "refinement_rounds": seq.rounds, "initial_state": str(x0.tolist()),
             "integrator": "dualspin batch DOP853, rtol 1e-10, atol 1e-12",
+            "max_steps": max_steps,
+            "divergence_margin_rad": outcomes.DETECTION_MARGIN,
         },
     )
     claims = _claims(spec.get("claims", {}), seq, sweep["unit"])
@@ -131,21 +150,48 @@ def _claims(wanted: dict, seq, unit: str) -> ClaimSet:
         t = hits[-1] if hits else None
         claims.add(wanted["onset"], (t.lower + t.upper) / 2 if t else np.nan,
                    unit, passed=None if t else False, note=("largest value where the sampled projection stops being a point: "
-                               + bracket.format(t.lower, t.upper)) if t else
+                               + bracket.format(t.lower, t.upper) + _failures(seq)) if t else
                    "the projection is never a point in the sweep: its half-range after the "
                    f"transient goes from {seq.amplitude[0] * DEG:.3g} deg at the start to "
                    f"{seq.amplitude[-1] * DEG:.3g} deg at the end of the sweep")
+    failed = seq.status == FAILED
     if "divergence" in wanted:
         bounded_at_start = seq.status[0] != DIVERGED
-        hits = [t for t in seq.transitions if DIVERGED in (t.from_status, t.to_status)]
+        bounded = (SETTLED, OSCILLATING)
+        hits = [t for t in seq.transitions
+                if DIVERGED in (t.from_status, t.to_status)
+                and {t.from_status, t.to_status} & set(bounded)]
         t = (hits[0] if bounded_at_start else hits[-1]) if hits else None
-        claims.add(wanted["divergence"], (t.lower + t.upper) / 2 if t else np.nan, unit,
-                   passed=None if t else False, note=("edge of divergence nearest the bounded end of the sequence: "
-                         + bracket.format(t.lower, t.upper)) if t else
-                   "no divergence within the sweep")
+        # A failed run between the bounded end and the edge may hide a nearer divergence.
+        hidden = (failed & ((seq.values < t.upper) if bounded_at_start else (seq.values > t.lower))
+                  if t else failed)
+        if t and not hidden.any():
+            claims.add(wanted["divergence"], (t.lower + t.upper) / 2, unit, passed=None,
+                       note="edge of divergence nearest the bounded end of the sequence: "
+                            + bracket.format(t.lower, t.upper) + _failures(seq))
+        elif hidden.any():
+            claims.add(wanted["divergence"], np.nan, unit, passed=False,
+                       note=f"{int(hidden.sum())} value(s) between the bounded end of the sweep "
+                            f"and any edge of divergence failed (solver), first at "
+                            f"{seq.values[hidden][0]:.6g} {unit} "
+                            f"({seq.failure[hidden][0]}): the edge cannot be placed")
+        else:
+            claims.add(wanted["divergence"], np.nan, unit, passed=False,
+                       note="no divergence within the sweep")
     if "no_divergence" in wanted:
         n = int(np.sum(seq.status == DIVERGED))
-        claims.add(wanted["no_divergence"], n, "1", passed=n == 0,
+        claims.add(wanted["no_divergence"], n, "1", passed=n == 0 and not failed.any(),
                    note=f"{n} of {seq.values.size} values diverge; the largest half-range of the "
-                        f"projection is {np.nanmax(seq.amplitude) * DEG:.3g} deg")
+                        f"projection is {np.nanmax(seq.amplitude) * DEG:.3g} deg"
+                        + _failures(seq))
     return claims
+
+
+def _failures(seq) -> str:
+    """``; 3 values failed (solver: max_steps) from 12.5``, or nothing when none did."""
+    failed = seq.status == FAILED
+    if not failed.any():
+        return ""
+    causes = ", ".join(sorted(set(seq.failure[failed])))
+    return (f"; {int(failed.sum())} of {seq.values.size} values failed (solver: {causes}), "
+            f"first at {seq.values[failed][0]:.6g}")

@@ -10,6 +10,13 @@ read off.  At the converged end time the search is repeated for all 16 sign
 combinations of the initial state's magnitudes, to show how much the threshold
 depends on the initial state.
 
+A run the solver cannot finish (step size underflow, or the optional setting
+``max_steps`` reached) is neither bounded nor divergent: a threshold whose checked
+end, or a probe its search needs, failed is NaN and its reason is kept
+(``critical_reason``, ``critical_by_sign_reason``; the rule is that of
+:mod:`dualspin.engine.thresholds`).  Every run of every search is kept with its
+status and stop time (the ``run`` dimension).
+
 Claims: each variant's ``claim`` (the midpoint of its converged bracket) and, with
 ``order_claim``, a check that the variant with lateral wind w_z2 loses stability first
 (nearer the bounded end of the sweep) than the one with vertical wind w_y2.
@@ -24,6 +31,7 @@ from .. import config as cfg
 from ..engine.thresholds import converged_critical_values, critical_values
 from ..model import FIELD_SPECS, PAPER_SYMBOLS
 from ..model.compiled import parameter_vector
+from . import outcomes
 from .common import ClaimSet, attrs, case_parameters, rocket_compiled_system, sign_combinations
 
 __all__ = ["threshold_study"]
@@ -40,14 +48,17 @@ def threshold_study(slice_: dict, progress=None) -> xr.Dataset:
     settings, spec = slice_["study"]["settings"], slice_["study"]["spec"]
     case, variants = slice_["study"]["case"], spec["variants"]
     system = rocket_compiled_system()
-    bound = cfg.divergence_bound(slice_)
+    bound = outcomes.detection_bound(slice_)
     x0 = cfg.initial_state(slice_)
     t0, t_max = settings["end_time"]["value"], settings["max_end_time"]["value"]
     signs, patterns = sign_combinations(x0)
+    max_steps = outcomes.max_steps(slice_)
+    default_pattern = "".join("+" if v >= 0 else "-" for v in x0)
 
     n_var = len(variants)
     crit, lower, upper, used = (np.full(n_var, np.nan) for _ in range(4))
     ladders, by_sign, directions = [], np.full((n_var, len(patterns)), np.nan), []
+    spreads, runs = [], []
     for i, var in enumerate(variants):
         sw = var["sweep"]
         pv = parameter_vector(case_parameters(slice_, var.get("fixed")), bound)
@@ -55,20 +66,27 @@ def threshold_study(slice_: dict, progress=None) -> xr.Dataset:
         ladder = converged_critical_values(
             system, pv, sw["parameter"], sw["lower"], sw["upper"], x0, end_time=t0,
             max_end_time=t_max, convergence=settings["convergence"], tolerance=sw["tolerance"],
-            progress=log)
+            max_steps=max_steps, progress=log)
         final = ladder.final
         ladders.append(ladder)
         lower[i], upper[i] = final.lower[0], final.upper[0]
         crit[i] = final.critical[0]
         used[i] = ladder.end_time_used[0] if ladder.converged[0] else final.t_end
-        directions.append("above" if final.divergent_side[0] > final.bounded_side[0] else "below")
+        directions.append("unknown" if not np.isfinite(crit[i]) else
+                          "above" if final.divergent_side[0] > final.bounded_side[0] else "below")
         spread = critical_values(system, pv, sw["parameter"], sw["lower"], sw["upper"], signs,
-                                 final.t_end, tolerance=sw["tolerance"])
+                                 final.t_end, tolerance=sw["tolerance"], max_steps=max_steps)
         by_sign[i] = spread.critical
+        spreads.append(spread)
+        runs += [(rung, {"variant": [i], "search": ["end-time ladder"],
+                         "sign_pattern": [default_pattern]}) for rung in ladder.rungs]
+        runs.append((spread, {"variant": np.full(len(patterns), i),
+                              "search": ["sign patterns"] * len(patterns),
+                              "sign_pattern": patterns}))
         if progress:
             progress(f"{var['claim']}: {sw['parameter']} in [{lower[i]:.6g}, {upper[i]:.6g}] "
                      f"{sw['unit']} at t_end = {final.t_end:g} s; over the 16 initial-state "
-                     f"signs {np.nanmin(by_sign[i]):.4g} .. {np.nanmax(by_sign[i]):.4g}")
+                     f"signs {_range(by_sign[i])}")
 
     n_rungs = max(len(lad.rungs) for lad in ladders)
     ladder_t = np.full(n_rungs, np.nan)
@@ -91,6 +109,23 @@ def threshold_study(slice_: dict, progress=None) -> xr.Dataset:
             "critical_by_sign": (("variant", "sign"), by_sign,
                                  attrs("critical value for each sign pattern of the initial state",
                                        unit)),
+            "critical_status": outcomes.threshold_status(
+                "variant", [lad.final.bracketed[0] for lad in ladders],
+                [lad.final.failed[0] for lad in ladders],
+                "outcome of the search at the final end time"),
+            "critical_reason": outcomes.reasons(
+                "variant", [lad.final.reason[0] for lad in ladders],
+                "why the critical value is NaN (empty where it is a number)"),
+            "critical_by_sign_status": outcomes.threshold_status(
+                ("variant", "sign"), np.stack([sp.bracketed for sp in spreads]),
+                np.stack([sp.failed for sp in spreads]),
+                "outcome of the search for each sign pattern of the initial state"),
+            "critical_by_sign_reason": outcomes.reasons(
+                ("variant", "sign"), np.stack([sp.reason for sp in spreads]),
+                "why the critical value of the sign pattern is NaN (empty where it is a number)"),
+            **outcomes.run_log(runs, unit, {
+                "variant": "variant of the run", "search": "search the run belongs to",
+                "sign_pattern": "signs of the initial state of the run"}),
         },
         coords={
             "variant_label": ("variant", [_label(v) for v in variants],
@@ -110,20 +145,26 @@ def threshold_study(slice_: dict, progress=None) -> xr.Dataset:
         },
         attrs={"feature_point": spec["feature_point"], "case": case,
                "figure": spec.get("figure", ""), "initial_state": str(x0.tolist()),
-               "default_sign_pattern": "".join("+" if v >= 0 else "-" for v in x0),
+               "default_sign_pattern": default_pattern,
                "convergence": settings["convergence"],
-               "integrator": "dualspin batch DOP853, rtol 1e-10, atol 1e-12"},
+               "integrator": "dualspin batch DOP853, rtol 1e-10, atol 1e-12",
+               "max_steps": max_steps,
+               "divergence_margin_rad": outcomes.DETECTION_MARGIN},
     )
     claims = ClaimSet()
     for i, var in enumerate(variants):
         conv = ("converged" if np.isfinite(used[i]) and ladders[i].converged[0]
                 else "NOT converged by max_end_time")
         rungs = ", ".join(f"{r.t_end:g} s: {r.critical[0]:.4g}" for r in ladders[i].rungs)
+        why = ladders[i].final.reason[0]
+        lost = int(spreads[i].failed.sum())
         claims.add(var["claim"], crit[i], var["sweep"]["unit"],
-                   passed=None if np.isfinite(crit[i]) else False, note=f"bracket [{lower[i]:.6g}, {upper[i]:.6g}] at t_end = "
+                   passed=None if np.isfinite(crit[i]) else False,
+                   note=(f"NaN: {why}; " if why else "")
+                        + f"bracket [{lower[i]:.6g}, {upper[i]:.6g}] at t_end = "
                         f"{ladders[i].final.t_end:g} s ({conv}; by end time: {rungs}); over the 16 "
-                        f"sign patterns of the initial state: {np.nanmin(by_sign[i]):.4g} to "
-                        f"{np.nanmax(by_sign[i]):.4g}")
+                        f"sign patterns of the initial state: {_range(by_sign[i])}"
+                        + (f" ({lost} lost to solver failures)" if lost else ""))
     if "order_claim" in spec:
         lat = [i for i, v in enumerate(variants) if cfg.lateral_wind(v)]
         ver = [i for i, v in enumerate(variants) if not cfg.lateral_wind(v)]
@@ -137,3 +178,9 @@ def threshold_study(slice_: dict, progress=None) -> xr.Dataset:
                    passed=bool(first),
                    note=f"critical values: {crit[a]:.4g} (lateral) vs {crit[b]:.4g} (vertical)")
     return xr.merge([ds, claims.to_dataset()], combine_attrs="override")
+
+
+def _range(values: np.ndarray) -> str:
+    """``22.1 to 23.4`` over the finite values, or ``none found``."""
+    finite = values[np.isfinite(values)]
+    return f"{finite.min():.4g} to {finite.max():.4g}" if finite.size else "none found"
