@@ -22,9 +22,9 @@ import yaml
 from PIL import Image
 
 from bifurcation_data import (critical_dataset, fig10_sequences, fig10_thresholds, hopf_dataset,
-                              sequence_dataset)
+                              sequence_dataset, threshold_dataset)
 from dualspin.cli import main
-from dualspin.figures import critical_trajectory, density_sequence
+from dualspin.figures import critical_trajectory, density_sequence, static_moment_sequences
 from dualspin.io import write_dataset
 from dualspin.reproduction import collect_claims, reproduction_table
 from dualspin.report import build_report, load_inputs, write_report
@@ -345,3 +345,44 @@ def test_chromium_decodes_every_image_and_nothing_overflows(run, chromium, tmp_p
     assert result["clientWidth"] <= PHONE[0]
     assert result["scrollWidth"] <= result["clientWidth"], result["overflowing"]
     assert result["overflowing"] == []
+
+
+# ----------------------------------------------------------------- solver failures
+
+def test_report_counts_solver_failures_per_study_zero_as_zero(run):
+    html = run["html"]
+    figures = html[html.index('<section id="figures">'):html.index('<section id="hopf">')]
+    tally = re.search(r'<p id="solver-failures">(.*?)</p>', figures).group(1)
+    n_seq = sum(ds.sizes["value"] for rel, ds in synthetic_outputs().items()
+                if rel.startswith("results/projection_sequence/"))
+    assert f"projection_sequence: 0 of {n_seq} trajectories" in tally
+    assert "critical_trajectory: 0 of 1 trajectories" in tally
+    assert "hopf: not recorded" in tally and "threshold: not recorded" in tally
+    assert tally.index("projection_sequence") < tally.index("threshold") < tally.index("hopf")
+
+
+def test_report_counts_failed_trajectories_and_says_why_a_threshold_is_missing(tmp_path):
+    outputs = {"results/projection_sequence/fp1_rho.nc": sequence_dataset(failed=(0.3, 0.9)),
+               "results/critical_trajectory/fp2_mz2_22p7.nc": critical_dataset(failed=True),
+               "results/threshold/mz2_wind60.nc": threshold_dataset(lost=(1,))}
+    paths = []
+    for rel, ds in outputs.items():
+        paths.append(write_dataset(ds, tmp_path / rel, title="synthetic", config_sha256="e" * 64))
+    table = reproduction_table(collect_claims(outputs.values()))
+    table_path = tmp_path / "reproduction.csv"
+    table.to_csv(table_path, index=False)
+    density_sequence([outputs["results/projection_sequence/fp1_rho.nc"]], tmp_path / "fig6")
+    critical_trajectory([outputs["results/critical_trajectory/fp2_mz2_22p7.nc"]],
+                        tmp_path / "fig12")
+    static_moment_sequences(fig10_sequences() + [outputs["results/threshold/mz2_wind60.nc"]],
+                            tmp_path / "fig10")
+    pngs = [tmp_path / f"{name}.png" for name in ("fig6", "fig10", "fig12")]
+    html = build_report(load_inputs(table_path, pngs, paths))
+    tally = re.search(r'<p id="solver-failures">(.*?)</p>', html).group(1)
+    n_seq = outputs["results/projection_sequence/fp1_rho.nc"].sizes["value"]
+    assert f"projection_sequence: 2 of {n_seq} trajectories" in tally
+    assert "critical_trajectory: 1 of 1 trajectories" in tally
+    assert "2 failed (the solver could not finish them" in html
+    assert "the solver could not finish the run (stopped at t = 5 s)" in html
+    assert ("not found: checked end: solver failure (max_steps) at cm_alpha3 = 80 at t = 0.4 s"
+            in html)

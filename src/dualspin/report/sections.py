@@ -25,7 +25,7 @@ from .inputs import DatasetEntry, ReportInputs, created_time
 from .markup import esc, num, png_data_uri, png_size, table, verdict_badge
 
 __all__ = ["header", "contents", "reproduction", "figures", "hopf", "parameters",
-           "calibration", "provenance", "VERDICTS"]
+           "calibration", "provenance", "solver_failures", "VERDICTS"]
 
 VERDICTS = ("reproduced", "deviates", "recorded", "pending")
 CLAIM_HEADER = ("claim", "what the paper says", "paper", "reproduced", "unit", "difference",
@@ -223,9 +223,13 @@ def _sequence_findings(entry: DatasetEntry) -> str:
     else:
         text += "no values"
     if "status" in ds.variables and values.size:
-        n_div = int((np.asarray(ds["status"].values) == meanings.index("diverged")).sum()) \
-            if "diverged" in meanings else 0
+        codes = _flag_codes(ds["status"])
+        status = np.asarray(ds["status"].values)
+        n_div = int((status == codes["diverged"]).sum()) if "diverged" in codes else 0
         text += f"; {n_div} of {values.size} runs diverged"
+        if "failed" in codes:
+            text += (f", {int((status == codes['failed']).sum())} failed (the solver could not "
+                     "finish them: neither bounded nor divergent)")
     return text + "."
 
 
@@ -246,6 +250,8 @@ def _threshold_findings(entry: DatasetEntry) -> list[str]:
             if "end_time" in ds.variables:
                 text += f", end time {num(ds['end_time'].values[i], 4)} s"
             text += ")"
+        if "critical_reason" in ds.variables and str(ds["critical_reason"].values[i]):
+            text += f"; not found: {ds['critical_reason'].values[i]}"
         if "critical_by_sign" in ds.variables:
             signs = np.asarray(ds["critical_by_sign"].isel(variant=i).values, float)
             signs = signs[np.isfinite(signs)]
@@ -265,12 +271,70 @@ def _critical_findings(entry: DatasetEntry) -> str:
     t_div = scalar_value(ds, "t_diverged")
     if math.isfinite(t_div):
         text += f"; the run diverged at t = {num(t_div, 3)} s"
+    elif "status" in ds.variables and _flag_codes(ds["status"]).get("failed") == \
+            int(np.asarray(ds["status"].values).ravel()[0]):
+        text += (f"; the solver could not finish the run (stopped at t = "
+                 f"{num(scalar_value(ds, 't_stop'), 3)} s)")
     near_c, near_m = scalar_value(ds, "near_delta_c"), scalar_value(ds, "near_delta_m")
     if math.isfinite(near_c) or math.isfinite(near_m):
         text += (f"; just below this model's own threshold (m_z2 = "
                  f"{num(scalar_value(ds, 'near_cm_alpha3'), 5)}): δc = {_deg(near_c)}, "
                  f"δm = {_deg(near_m)}")
     return text + "."
+
+
+def _flag_codes(var: xr.DataArray) -> dict[str, int]:
+    """Meaning -> code of a CF flag variable (``flag_values``, ``flag_meanings``)."""
+    meanings = str(var.attrs.get("flag_meanings", "")).split()
+    values = np.atleast_1d(var.attrs.get("flag_values", np.arange(len(meanings))))
+    return {m: int(v) for v, m in zip(values, meanings)} if len(values) == len(meanings) else {}
+
+
+#: The studies that integrate trajectories, in the order of the pipeline.
+TRAJECTORY_STUDIES = ("phase_trajectories", "projection_sequence", "threshold",
+                      "critical_trajectory", "hopf")
+
+
+def _trajectory_counts(ds: xr.Dataset) -> tuple[int, int] | None:
+    """(failed, integrated) over the trajectory status variables of one output (those
+    with ``status_of = "trajectory"``); None if it records none."""
+    found, failed, total = False, 0, 0
+    for var in ds.variables.values():
+        if var.attrs.get("status_of") != "trajectory":
+            continue
+        found = True
+        codes = _flag_codes(var)
+        values = np.asarray(var.values).ravel()
+        integrated = values != codes["not_integrated"] if "not_integrated" in codes \
+            else np.ones(values.size, bool)
+        total += int(integrated.sum())
+        failed += int((values == codes["failed"]).sum()) if "failed" in codes else 0
+    return (failed, total) if found else None
+
+
+def solver_failures(inputs: ReportInputs) -> str:
+    """One sentence: per study, how many of its trajectories the solver could not finish
+    (zero stated as zero; "not recorded" for outputs that keep no status)."""
+    studies = [s for s in TRAJECTORY_STUDIES if inputs.by_study(s)]
+    studies += sorted({d.study for d in inputs.datasets if d.study not in studies
+                       and _trajectory_counts(d.ds) is not None})
+    parts = []
+    for study in studies:
+        counts = [_trajectory_counts(d.ds) for d in inputs.by_study(study)]
+        known = [c for c in counts if c is not None]
+        if not known:
+            parts.append(f"{study}: not recorded")
+            continue
+        failed, total = sum(c[0] for c in known), sum(c[1] for c in known)
+        text = f"{study}: {failed} of {total} trajectories"
+        if len(known) < len(counts):
+            text += f" ({len(counts) - len(known)} output(s) without a record)"
+        parts.append(text)
+    if not parts:
+        return ""
+    return ("Solver failures (runs the integrator could not finish, for step size underflow "
+            "or max_steps; counted apart from divergence, as neither bounded nor divergent "
+            "motion), per study: " + "; ".join(parts) + ".")
 
 
 def _figure_findings(info: FigureInfo, inputs: ReportInputs) -> list[str]:
@@ -318,6 +382,9 @@ def figures(inputs: ReportInputs) -> str:
              "<p>Every figure is drawn by the pipeline from its own NetCDF outputs. Beside each: "
              "what the paper says about it, and our reading, with the claims of the table that "
              "refer to it.</p>"]
+    tally = solver_failures(inputs)
+    if tally:
+        parts.append(f'<p id="solver-failures">{esc(tally)}</p>')
     known = [info.name for info in FIGURE_INFO]
     names = [n for n in known if n in inputs.figures] + \
         [n for n in inputs.figures if n not in known]
