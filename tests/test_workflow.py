@@ -1,8 +1,8 @@
 """Snakemake end to end on a tiny configuration, in a temporary directory.
 
 Every Snakemake run here imports a copy of the package taken when the module's tests
-start (``PYTHONPATH``), so that the code digests the rerun tests compare are those of
-one fixed tree, and a test may edit its own copy of a module.
+start (``PYTHONPATH``), and the rerun tests start from a copy of the tiny configuration,
+so that what they compare is one fixed tree, and a test may edit its own copy of a module.
 """
 
 from __future__ import annotations
@@ -77,11 +77,18 @@ def _copy_run(run: Path, tmp_path: Path) -> Path:
     return Path(shutil.copytree(run, tmp_path / "run", symlinks=True))
 
 
-def _edited_config(tmp_path: Path, edit) -> Path:
-    config = yaml.safe_load(TINY.read_text())
+def _edited_config(base: Path, tmp_path: Path, edit) -> Path:
+    config = yaml.safe_load(base.read_text())
     edit(config)
     path = tmp_path / "edited.yaml"
     path.write_text(yaml.safe_dump(config))
+    return path
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    path = tmp_path_factory.mktemp("config") / TINY.name
+    shutil.copyfile(TINY, path)
     return path
 
 
@@ -94,9 +101,9 @@ def package(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def tiny_run(tmp_path_factory, package):
+def tiny_run(tmp_path_factory, tiny, package):
     workdir = tmp_path_factory.mktemp("tiny")
-    proc = _snakemake(workdir, TINY, package=package)
+    proc = _snakemake(workdir, tiny, package=package)
     assert proc.returncode == 0, proc.stderr[-4000:]
     return workdir
 
@@ -114,8 +121,8 @@ def test_every_job_writes_its_netcdf_with_provenance(tiny_run):
             assert "units" in var.attrs and "long_name" in var.attrs, (f.name, name)
 
 
-def test_each_job_reads_and_records_its_numeric_slice(tiny_run):
-    config = cfg.load_config(TINY)
+def test_each_job_reads_and_records_its_numeric_slice(tiny_run, tiny):
+    config = cfg.load_config(tiny)
     for study, case in sorted(TINY_JOBS):
         text = (tiny_run / "results" / "slices" / study / f"{case}.json").read_text()
         slice_ = json.loads(text)
@@ -136,13 +143,13 @@ def test_reproduction_table_and_figures_are_made(tiny_run):
         assert (tiny_run / name).stat().st_size > 0, name
 
 
-def test_nothing_reruns_when_nothing_changed(tiny_run, package):
-    proc = _snakemake(tiny_run, TINY, "-n", package=package)
+def test_nothing_reruns_when_nothing_changed(tiny_run, tiny, package):
+    proc = _snakemake(tiny_run, tiny, "-n", package=package)
     assert proc.returncode == 0
     assert "Nothing to be done" in proc.stdout + proc.stderr
 
 
-def test_comments_rerun_nothing_and_code_reruns_only_its_jobs(tiny_run, package, tmp_path):
+def test_comments_rerun_nothing_and_code_reruns_only_its_jobs(tiny_run, tiny, package, tmp_path):
     run = _copy_run(tiny_run, tmp_path)
     edited = Path(shutil.copytree(package, tmp_path / "package"))
     style = edited / "dualspin" / "figures" / "style.py"
@@ -150,26 +157,26 @@ def test_comments_rerun_nothing_and_code_reruns_only_its_jobs(tiny_run, package,
     # Comments, blank lines and a docstring edit: the code is the same.
     style.write_text("# Shared by every figure.\n\n" + text.replace('"""', '"""Figure style. ', 1)
                      + "\n\n# The style ends here.\n")
-    proc = _snakemake(run, TINY, "-n", package=edited)
+    proc = _snakemake(run, tiny, "-n", package=edited)
     assert proc.returncode == 0, proc.stderr[-4000:]
     assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout[-4000:]
     # A change to what the code does: every figure reruns (they all use the style), no
     # simulation, no reproduction table.
     style.write_text(text + "\nCOLUMN_WIDTH = COLUMN_WIDTH + 0.5\n")
-    proc = _snakemake(run, TINY, "-n", "--quiet", "rules", package=edited)
+    proc = _snakemake(run, tiny, "-n", "--quiet", "rules", package=edited)
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0, out
     assert set(_job_counts(out)) == TINY_FIGURE_RULES | {"html_report", "all"}, out
 
 
-def test_source_texts_rerun_no_simulation(tiny_run, package, tmp_path):
+def test_source_texts_rerun_no_simulation(tiny_run, tiny, package, tmp_path):
     def edit(config):
         config["feature_points"]["FP2"]["density"]["source"] = "Table 1, rho at the apex"
         config["feature_points"]["FP2"]["description"] = "apex of the trajectory"
         config["rocket"]["mass"]["provenance"] = "assumed"
         config["initial_state"]["delta1"]["source"] = "docs/model.md"
 
-    proc = _snakemake(_copy_run(tiny_run, tmp_path), _edited_config(tmp_path, edit), "-n",
+    proc = _snakemake(_copy_run(tiny_run, tmp_path), _edited_config(tiny, tmp_path, edit), "-n",
                       "--quiet", "rules", package=package)
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0, out
@@ -177,11 +184,11 @@ def test_source_texts_rerun_no_simulation(tiny_run, package, tmp_path):
     assert _job_counts(out) == {"html_report": 1, "all": 1}, out
 
 
-def test_a_number_edit_reruns_only_its_job(tiny_run, package, tmp_path):
+def test_a_number_edit_reruns_only_its_job(tiny_run, tiny, package, tmp_path):
     def edit(config):
         config["studies"]["eigenvalues"]["cases"]["fp2_wy40"]["wz2"] = 1.0
 
-    run, changed = _copy_run(tiny_run, tmp_path), _edited_config(tmp_path, edit)
+    run, changed = _copy_run(tiny_run, tmp_path), _edited_config(tiny, tmp_path, edit)
     proc = _snakemake(run, changed, "-n", "--quiet", "rules", package=package)
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0, out
@@ -203,10 +210,10 @@ def test_a_number_edit_reruns_only_its_job(tiny_run, package, tmp_path):
     assert _job_counts(proc.stdout + proc.stderr) == rest, proc.stdout + proc.stderr
 
 
-def test_a_deleted_result_is_rebuilt_from_its_slice(tiny_run, package, tmp_path):
+def test_a_deleted_result_is_rebuilt_from_its_slice(tiny_run, tiny, package, tmp_path):
     run = _copy_run(tiny_run, tmp_path)
     (run / "results" / "eigenvalues" / "fp2_wy40.nc").unlink()
-    proc = _snakemake(run, TINY, "-n", "-p", package=package)
+    proc = _snakemake(run, tiny, "-n", "-p", package=package)
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0, out
     assert _job_counts(out) == EIGENVALUE_RERUN, out
@@ -261,7 +268,7 @@ def test_several_configfiles_merge_in_the_order_given(tmp_path, package):
             "fp2_wz20": {"feature_point": "FP2", "wy2": 0, "wz2": 20}}
         config["studies"]["phase_trajectories"]["duration"]["value"] = 0.4
 
-    other = _edited_config(tmp_path, edit)
+    other = _edited_config(TINY, tmp_path, edit)
     before = _files(ROOT / "results")
 
     def run_config(*files):
