@@ -191,6 +191,25 @@ def test_a_dataset_without_what_a_figure_draws_is_named(tmp_path, capsys):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["other.nc"]
 
 
+def test_a_phase_set_without_runs_is_named(tmp_path, capsys):
+    """A phase-trajectory set with every variable but no runs, handed to Fig. 3."""
+    runs = {name: (("run", "time"), np.zeros((0, 3))) for name in ("delta1", "delta2")}
+    runs.update({name: (("run",), np.zeros(0)) for name in
+                 ("delta1_eq", "delta2_eq", "diverged", "t_diverged", "wy2", "wz2")})
+    ds = _dataset(**runs).assign_attrs(feature_point="FP1", case="empty")
+    path = _netcdf(tmp_path / "empty_runs.nc", ds)
+    code, err = cli(["figure", "fig3", "--out", str(tmp_path / "fig3"), str(path)], capsys)
+    assert code == 2
+    assert_one_paragraph(err, f"{path}: phase_portraits: dataset 0 has no runs")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["empty_runs.nc"]
+
+
+def test_validate_config_prints_the_cost_estimate(capsys):
+    assert main(["validate-config", str(TINY_CONFIG)]) == 0
+    out = capsys.readouterr().out
+    assert "valid" in out and "budget:" in out and "trajectory-second" in out
+
+
 # ---------------------------------------------------------- the reproduction table
 
 TABLE_COMMANDS = {

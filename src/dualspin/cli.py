@@ -192,9 +192,13 @@ def _config_json(text: str, schema: str | None) -> dict:
 
 
 def cmd_validate(args) -> None:
+    """Check a configuration and print what it would cost (``dualspin.cost``)."""
+    from .cost import summary
+
     config = cfg.load_config(args.config, args.schema)
     cases = {s: len(b["cases"]) for s, b in config["studies"].items()}
     print(f"{args.config}: valid; feature points {sorted(config['feature_points'])}; cases {cases}")
+    print(summary(config, args.schema))
 
 
 def build_parser() -> argparse.ArgumentParser:

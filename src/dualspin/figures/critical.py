@@ -152,7 +152,7 @@ def critical_trajectory(datasets: list[xr.Dataset], out_base: str | os.PathLike)
     """
     who = "critical_trajectory"
     if not datasets:
-        raise ValueError(f"{who}: no datasets given (need at least one)")
+        raise style.input_error(who, "no datasets given (need at least one)")
     for k, ds in enumerate(datasets):
         style.require_variables(ds, REQUIRED, who, f"dataset {k}")
     rows = [(ds["time"].values.astype(float), run) for ds in datasets for run in _runs(ds)]

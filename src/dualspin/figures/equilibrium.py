@@ -77,18 +77,18 @@ def _draw_panel(ax, fp: str, group: list[xr.Dataset]) -> None:
 
 
 def _validate(datasets: list[xr.Dataset]) -> None:
-    """Raise ValueError unless ``datasets`` are equilibrium branches, one per (FP, component)."""
+    """Raise an input error unless ``datasets`` are equilibrium branches, one per (FP, component)."""
     if not datasets:
-        raise ValueError("equilibrium_branches: no datasets given (need at least one)")
+        raise style.input_error("equilibrium_branches", "no datasets given (need at least one)")
     seen = set()
     for k, ds in enumerate(datasets):
         style.require_variables(ds, REQUIRED, "equilibrium_branches", f"dataset {k}")
         key = (ds.attrs["feature_point"], ds.attrs["wind_component"])
         if key[1] not in COMPONENTS:
-            raise ValueError(f"equilibrium_branches: dataset {k} has wind_component "
-                             f"{key[1]!r}; expected one of {sorted(COMPONENTS)}")
+            raise style.input_error("equilibrium_branches", f"dataset {k} has wind_component "
+                                    f"{key[1]!r}; expected one of {sorted(COMPONENTS)}", ds)
         if key in seen:
-            raise ValueError(f"equilibrium_branches: two datasets for {key[0]} {key[1]}")
+            raise style.input_error("equilibrium_branches", f"two datasets for {key[0]} {key[1]}", ds)
         seen.add(key)
 
 

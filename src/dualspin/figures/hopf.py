@@ -53,13 +53,13 @@ def case_label(ds: xr.Dataset) -> str:
 
 def _portrait_dataset(datasets: list[xr.Dataset], who: str) -> xr.Dataset:
     if not datasets:
-        raise ValueError(f"{who}: no datasets given (need a hopf analysis with a portrait)")
+        raise style.input_error(who, "no datasets given (need a hopf analysis with a portrait)")
     for ds in datasets:
         if "portrait_delta1" in ds.variables:
             style.require_variables(ds, PORTRAIT_REQUIRED, who,
                                     f"dataset {ds.attrs.get('case', '?')}")
             return ds
-    raise ValueError(f"{who}: none of the {len(datasets)} datasets has a portrait "
+    raise style.input_error(who, f"none of the {len(datasets)} datasets has a portrait "
                      "(portrait_delta1 over portrait_time)")
 
 
@@ -141,12 +141,12 @@ def _start_marker(ax, x: np.ndarray, y: np.ndarray) -> None:
 
 def _validate_analysis(datasets: list[xr.Dataset], who: str) -> None:
     if not datasets:
-        raise ValueError(f"{who}: no datasets given (need at least one hopf analysis)")
+        raise style.input_error(who, "no datasets given (need at least one hopf analysis)")
     for k, ds in enumerate(datasets):
         style.require_variables(ds, ANALYSIS_REQUIRED, who, f"dataset {k}")
         if "density" not in ds["eig_real"].dims:
-            raise ValueError(f"{who}: dataset {k}: eig_real must be over density, "
-                             f"has dims {ds['eig_real'].dims}")
+            raise style.input_error(who, f"dataset {k}: eig_real must be over density, "
+                                    f"has dims {ds['eig_real'].dims}", ds)
 
 
 def _modes(ds: xr.Dataset) -> list:

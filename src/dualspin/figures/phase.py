@@ -101,13 +101,13 @@ def _draw_panel(ax, ds: xr.Dataset) -> None:
 
 
 def _validate(datasets: list[xr.Dataset]) -> None:
-    """Raise ValueError unless ``datasets`` is a non-empty list of phase-trajectory sets."""
+    """Raise an input error unless ``datasets`` is a non-empty list of phase-trajectory sets."""
     if not datasets:
-        raise ValueError("phase_portraits: no datasets given (need at least one)")
+        raise style.input_error("phase_portraits", "no datasets given (need at least one)")
     for k, ds in enumerate(datasets):
         style.require_variables(ds, REQUIRED, "phase_portraits", f"dataset {k}")
         if ds.sizes["run"] == 0:
-            raise ValueError(f"phase_portraits: dataset {k} has no runs")
+            raise style.input_error("phase_portraits", f"dataset {k} has no runs", ds)
 
 
 def phase_portraits(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:

@@ -86,7 +86,7 @@ GRID_PANEL_HEIGHT = 3.5                     # [inch], Figs. 10, 11 (2 x 2)
 def split_inputs(datasets: list[xr.Dataset], who: str):
     """Sort ``datasets`` into (sequences, hopf analyses, thresholds) by their contents.
 
-    Raises ValueError naming the first Dataset that is none of the three or lacks a
+    Raises an input error naming the first Dataset that is none of the three or lacks a
     required variable, or if there is no sequence at all.
     """
     sequences, hopf, thresholds = [], [], []
@@ -100,11 +100,11 @@ def split_inputs(datasets: list[xr.Dataset], who: str):
         elif "hopf_density" in ds.variables or "eig_real" in ds.variables:
             hopf.append(ds)
         else:
-            raise ValueError(f"{who}: dataset {k} is neither a projection sequence "
-                             "(projection), a hopf analysis (hopf_density) nor a threshold "
-                             "set (critical over variant)")
+            raise style.input_error(who, f"dataset {k} is neither a projection sequence "
+                                    "(projection), a hopf analysis (hopf_density) nor a "
+                                    "threshold set (critical over variant)", ds)
     if not sequences:
-        raise ValueError(f"{who}: no projection-sequence dataset given (need at least one)")
+        raise style.input_error(who, "no projection-sequence dataset given (need at least one)")
     return sequences, hopf, thresholds
 
 

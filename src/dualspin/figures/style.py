@@ -108,6 +108,13 @@ def feature_point_key(name: str) -> tuple:
     return tuple(int(t) if t.isdigit() else t for t in re.split(r"(\d+)", name))
 
 
+def input_error(who: str, message: str, ds=None) -> InputError:
+    """An :class:`~dualspin.io.InputError` for figure ``who``: opens with the file ``ds``
+    was read from (when there is one), then ``message``."""
+    source = source_of(ds) if ds is not None else ""
+    return InputError(f"{source + ': ' if source else ''}{who}: {message}")
+
+
 def require_variables(ds, names: Iterable[str], who: str, label: str) -> None:
     """Raise :class:`~dualspin.io.InputError` (a ValueError) naming what ``ds`` lacks
     among variables/attributes.
