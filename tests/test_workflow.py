@@ -290,6 +290,19 @@ def test_several_configfiles_merge_in_the_order_given(tmp_path, package):
     assert _files(ROOT / "results") == before
 
 
+def test_a_key_given_twice_in_a_configfile_stops_before_any_job(tmp_path):
+    bad = tmp_path / "twice.yaml"
+    bad.write_text(TINY.read_text() + "divergence_bound: {value: 45.0, unit: deg, "
+                   "provenance: assumed, source: docs/protocols.md}\n")
+    workdir = tmp_path / "work"
+    workdir.mkdir()
+    proc = _snakemake(workdir, bad)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert str(bad) in out and "'divergence_bound'" in out and "twice" in out, out[-4000:]
+    assert not (workdir / "results").exists()
+
+
 @pytest.mark.parametrize("path, value, message", [
     (("feature_points", "FP2", "density", "value"), -0.26,
      "feature_points.FP2.density.value' = -0.26: must be > 0"),
