@@ -13,7 +13,9 @@ program; the helpers below return NaN with a reason in words instead of raising,
 each study stores the reason beside the value (:func:`reason_variable`):
 
 * :func:`integrate_finite` integrates the rows whose parameter vector and initial
-  state are finite; the others come back NaN with status :data:`NOT_INTEGRATED`;
+  state are finite; the others come back NaN with status
+  :data:`~dualspin.studies.outcomes.NOT_INTEGRATED` (defined with the other status codes in
+  :mod:`dualspin.studies.outcomes`);
 * :func:`find_equilibrium` is Newton's method that reports a failure (no
   convergence, a singular Jacobian, a non-finite iterate or guess) as a NaN state;
 * :func:`follow_branch` is the continuation that keeps the branch up to where it is
@@ -37,11 +39,13 @@ from ..engine.equilibria import (ContinuationError, EquilibriumBranch, NewtonErr
 from ..engine.stability import sorted_eigenvalues
 from ..model import STATE_NAMES, RocketParameters, jacobian, rhs, total_angle_of_attack
 from ..model.compiled import PARAMETER_NAMES, rocket_divergence_compiled, rocket_rhs_compiled
+from . import outcomes
+from .outcomes import NOT_INTEGRATED
 
 __all__ = ["rocket_system", "rocket_compiled_system", "ClaimSet", "wind_tag",
            "parameters_from_slice", "case_parameters", "sign_combinations", "parameter_grid",
-           "attrs", "NOT_INTEGRATED", "integrate_finite", "Equilibrium", "find_equilibrium",
-           "follow_branch", "branch_eigenvalues", "reason_variable"]
+           "attrs", "NOT_INTEGRATED", "integrate_finite", "NOT_FOUND", "Equilibrium",
+           "find_equilibrium", "follow_branch", "branch_eigenvalues", "reason_variable"]
 
 DEG = 180.0 / math.pi
 
@@ -148,11 +152,6 @@ class ClaimSet:
 
 # -- values the model cannot give, as results -----------------------------------------------
 
-#: Status of a trajectory that was not integrated because its parameter vector or initial
-#: state is not finite (after the integrator's 0 reached the end, 1 diverged, 2 failed).
-NOT_INTEGRATED = 3
-
-
 def _first_nonfinite(row: np.ndarray, names: tuple[str, ...]) -> str:
     k = int(np.argmax(~np.isfinite(row)))
     return f"{names[k] if k < len(names) else k} = {float(row[k])!r}"
@@ -203,6 +202,10 @@ def integrate_finite(system: CompiledSystem, params, x0, t_end: float, *, why: s
         spread(sol.n_steps, 0), spread(sol.n_rejected, 0), spread(sol.crossing_time, np.nan),
         spread(sol.crossing_state, np.nan), spread(sol.n_crossings, 0))
     return full, reasons
+
+
+#: Type of an equilibrium that Newton did not find (where a study names the type).
+NOT_FOUND = "not found"
 
 
 @dataclass(frozen=True)
@@ -293,5 +296,4 @@ def branch_eigenvalues(jac) -> np.ndarray:
 def reason_variable(dims, reasons, long_name: str = "why the value is NaN "
                     "(empty where it was computed)") -> tuple:
     """A Dataset variable of reason strings over ``dims``."""
-    return (dims, np.asarray(reasons, dtype=object).astype(str).astype(object),
-            {"long_name": long_name, "units": "1"})
+    return outcomes.reasons(dims, reasons, long_name)

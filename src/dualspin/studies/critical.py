@@ -16,7 +16,7 @@ the solver failed, with the stop time), and so is every run of the threshold sea
 (the ``run`` dimension).  A solver failure (step size underflow, or the optional
 setting ``max_steps`` reached) gives no δm; a threshold the search could not
 establish is NaN with its reason (``threshold_reason``) and the run below it is then
-not integrated (``near_status`` = not_integrated).
+not integrated (``near_status`` = not_integrated, the reason in ``near_reason``).
 """
 
 from __future__ import annotations
@@ -27,20 +27,19 @@ import numpy as np
 import xarray as xr
 
 from .. import config as cfg
-from ..engine.batch import integrate_batch
-from ..engine.outcomes import DIVERGED, FAILED, REACHED_END, failure_causes
+from ..engine.outcomes import failure_causes
 from ..engine.thresholds import critical_values
 from ..model import total_angle_of_attack
 from ..model.compiled import parameter_vector
 from . import outcomes
-from .common import DEG, ClaimSet, attrs, case_parameters, rocket_compiled_system
+from .common import (DEG, ClaimSet, attrs, case_parameters, integrate_finite,
+                     rocket_compiled_system)
+from .outcomes import DIVERGED, FAILED, NOT_INTEGRATED, REACHED_END
 
 __all__ = ["critical_trajectory"]
 
 #: Relative tolerance of the model's own threshold bracket.
 THRESHOLD_TOLERANCE = 1e-4
-#: ``near_status`` of the run below the model's threshold when there is no threshold.
-NOT_INTEGRATED = 3
 
 
 def critical_trajectory(slice_: dict, progress=None) -> xr.Dataset:
@@ -60,18 +59,15 @@ def critical_trajectory(slice_: dict, progress=None) -> xr.Dataset:
 
     crit = critical_values(system, pv, "cm_alpha3", 0.0, 4.0 * p.cm_alpha3, x0, duration,
                            tolerance=THRESHOLD_TOLERANCE * p.cm_alpha3, max_steps=max_steps)
-    runs = [pv]
-    if np.isfinite(crit.bounded_side[0]):
-        near = pv.copy()
-        near[system.parameter_index("cm_alpha3")] = crit.bounded_side[0]
-        runs.append(near)
-    sol = integrate_batch(system, np.stack(runs), x0, duration, sample_interval=dt,
-                          max_steps=max_steps)
-    missing = 2 - len(runs)
-    state = np.concatenate([sol.samples, np.full((missing,) + sol.samples.shape[1:], np.nan)])
-    status = np.concatenate([sol.status, np.full(missing, NOT_INTEGRATED, np.int8)])
-    t_stop = np.concatenate([np.where(sol.status != REACHED_END, sol.final_time, np.nan),
-                             np.full(missing, np.nan)])
+    # The run just below the threshold has m_z2 = NaN when there is no threshold: it
+    # is then not integrated, with the reason.
+    near = pv.copy()
+    near[system.parameter_index("cm_alpha3")] = crit.bounded_side[0]
+    sol, not_run = integrate_finite(system, np.stack([pv, near]), x0, duration,
+                                    sample_interval=dt, max_steps=max_steps,
+                                    why="no threshold")
+    state, status = sol.samples, sol.status
+    t_stop = np.where(status != REACHED_END, sol.final_time, np.nan)
     cause = failure_causes(sol, max_steps)[0]
     total = total_angle_of_attack(state[..., 0], state[..., 1]) * DEG
     with warnings.catch_warnings():       # a run stopped at once, or not integrated
@@ -115,14 +111,14 @@ def critical_trajectory(slice_: dict, progress=None) -> xr.Dataset:
             "status": outcomes.trajectory_status((), status[0], "how the configured run ended"),
             "t_stop": ((), t_stop[0], attrs("time the configured run stopped (divergence or "
                                             "solver failure; NaN if it reached the end)", "s")),
-            "near_status": ((), status[1], {
-                "long_name": "how the run just below the model's own threshold ended",
-                "units": "1", "status_of": "trajectory",
-                "flag_values": np.array([*outcomes.TRAJECTORY_FLAGS["flag_values"],
-                                         NOT_INTEGRATED], np.int8),
-                "flag_meanings": outcomes.TRAJECTORY_FLAGS["flag_meanings"] + " not_integrated"}),
+            "near_status": outcomes.trajectory_status(
+                (), status[1], "how the run just below the model's own threshold ended",
+                skippable=True),
             "near_t_stop": ((), t_stop[1], attrs("time the run below the threshold stopped "
-                                                 "(NaN if it reached the end)", "s")),
+                                                 "(NaN if it reached the end or was not "
+                                                 "made)", "s")),
+            "near_reason": outcomes.reasons((), not_run[1], "why the run just below the "
+                                            "threshold was not made (empty where it was)"),
             "threshold_reason": outcomes.reasons((), crit.reason[0], "why the model's own "
                                                  "threshold is NaN (empty where it is a number)"),
             **outcomes.run_log([(crit, {})], "rad-3", {}),

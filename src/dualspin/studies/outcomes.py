@@ -8,13 +8,19 @@ any output without knowing its layout:
 * plain trajectories: ``0 reached_end``, ``1 diverged`` (the total angle of attack
   crossed the divergence bound, or the state became non-finite), ``2 failed`` (the
   solver stopped with a finite state inside the bound: step size underflow or
-  ``max_steps`` step attempts; see :mod:`dualspin.engine.outcomes`);
+  ``max_steps`` step attempts; see :mod:`dualspin.engine.outcomes`), and, in the
+  variables of runs whose parameters may come from an earlier search,
+  ``3 not_integrated`` (a parameter or the initial state was not finite, so the run
+  was not made: :func:`dualspin.studies.common.integrate_finite`);
 * projection sequences: the class of the motion, ``0 settled``, ``1 oscillating``,
   ``2 diverged``, ``3 failed``.
 
-Beside it the time of the stop [s] (NaN where the run reached its end).  Thresholds
-add their own outcome (``status_of = "threshold"``: ``0 bracketed``, ``1 no_change``,
-``2 failed``) and a reason string wherever the value is NaN.
+Each code is defined once, here (the integrator's three come from
+:mod:`dualspin.engine.outcomes`): a trajectory status never gives one integer two
+meanings, and its ``flag_meanings`` list every code the variable can hold.  Beside it
+the time of the stop [s] (NaN where the run reached its end or was not made).
+Thresholds add their own outcome (``status_of = "threshold"``: ``0 bracketed``,
+``1 no_change``, ``2 failed``) and a reason string wherever the value is NaN.
 
 The optional study setting ``max_steps`` (an integer ≥ 1) bounds the step attempts
 of every trajectory of the study; without it the integrator's default holds.
@@ -39,19 +45,32 @@ from numbers import Integral
 import numpy as np
 
 from .. import config as cfg
-from ..engine.outcomes import DEFAULT_MAX_STEPS, REACHED_END, STOP_MEANINGS
+from ..engine.outcomes import DEFAULT_MAX_STEPS, DIVERGED, FAILED, REACHED_END, STOP_MEANINGS
 from ..engine.thresholds import ThresholdBracket
-from .common import attrs
 
-__all__ = ["TRAJECTORY_FLAGS", "THRESHOLD_MEANINGS", "DETECTION_MARGIN", "max_steps",
-           "detection_bound", "trajectory_status", "stop_time", "threshold_status", "reasons",
-           "run_log"]
+__all__ = ["REACHED_END", "DIVERGED", "FAILED", "NOT_INTEGRATED", "TRAJECTORY_MEANINGS",
+           "TRAJECTORY_FLAGS", "SKIPPABLE_TRAJECTORY_FLAGS", "THRESHOLD_MEANINGS",
+           "DETECTION_MARGIN", "max_steps", "detection_bound", "trajectory_status", "stop_time",
+           "threshold_status", "reasons", "run_log"]
 
 #: How far below ``divergence_bound`` the integrator stops a run as divergent [rad].
 DETECTION_MARGIN = 1e-6
-#: CF flag attributes of a plain trajectory's status.
-TRAJECTORY_FLAGS = {"flag_values": np.arange(len(STOP_MEANINGS), dtype=np.int8),
-                    "flag_meanings": " ".join(STOP_MEANINGS), "status_of": "trajectory"}
+#: Status of a run that was not made: its parameter vector or initial state is not
+#: finite (the integrator's own codes are 0 reached_end, 1 diverged, 2 failed).
+NOT_INTEGRATED = len(STOP_MEANINGS)
+#: Meaning of each trajectory status, indexed by its code (CF ``flag_meanings`` order).
+TRAJECTORY_MEANINGS = (*STOP_MEANINGS, "not_integrated")
+
+
+def _flags(meanings: tuple[str, ...], status_of: str) -> dict:
+    return {"flag_values": np.arange(len(meanings), dtype=np.int8),
+            "flag_meanings": " ".join(meanings), "status_of": status_of}
+
+
+#: CF flag attributes of a plain trajectory's status (a run that is always made).
+TRAJECTORY_FLAGS = _flags(STOP_MEANINGS, "trajectory")
+#: The same for a run that is not made when its inputs are not finite.
+SKIPPABLE_TRAJECTORY_FLAGS = _flags(TRAJECTORY_MEANINGS, "trajectory")
 #: Outcome of a threshold search, by code.
 BRACKETED, NO_CHANGE, SEARCH_FAILED = 0, 1, 2
 THRESHOLD_MEANINGS = ("bracketed", "no_change", "failed")
@@ -73,17 +92,28 @@ def detection_bound(slice_: dict) -> float:
     return cfg.divergence_bound(slice_) - DETECTION_MARGIN
 
 
-def trajectory_status(dims, status, long_name: str) -> tuple:
-    """A Dataset variable: the integrator's status codes with their flag attributes."""
-    return (dims, np.asarray(status, np.int8),
-            {"long_name": long_name, "units": "1", **TRAJECTORY_FLAGS})
+def _attrs(long_name: str, units: str) -> dict[str, str]:
+    # As common.attrs, which cannot be imported here: common imports this module.
+    return {"long_name": long_name, "units": units}
+
+
+def trajectory_status(dims, status, long_name: str, *, skippable: bool = False) -> tuple:
+    """A Dataset variable: trajectory status codes with their flag attributes.
+
+    ``skippable`` marks a run that may not have been made (:data:`NOT_INTEGRATED`);
+    a status that holds that code gets its meaning in any case.
+    """
+    status = np.asarray(status, np.int8)
+    skipped = skippable or bool(np.any(status == NOT_INTEGRATED))
+    flags = SKIPPABLE_TRAJECTORY_FLAGS if skipped else TRAJECTORY_FLAGS
+    return (dims, status, {**_attrs(long_name, "1"), **flags})
 
 
 def stop_time(dims, status, final_time, long_name: str = "time the integration stopped "
               "(divergence or solver failure; NaN if it reached the end)") -> tuple:
     """A Dataset variable: ``final_time`` [s] where the run stopped early, NaN elsewhere."""
     status = np.asarray(status)
-    return (dims, np.where(status != REACHED_END, final_time, np.nan), attrs(long_name, "s"))
+    return (dims, np.where(status != REACHED_END, final_time, np.nan), _attrs(long_name, "s"))
 
 
 def threshold_status(dims, bracketed, failed, long_name: str) -> tuple:
@@ -92,15 +122,13 @@ def threshold_status(dims, bracketed, failed, long_name: str) -> tuple:
     failed, bracketed = np.asarray(failed, bool), np.asarray(bracketed, bool)
     code = np.where(failed, SEARCH_FAILED,
                     np.where(bracketed, BRACKETED, NO_CHANGE)).astype(np.int8)
-    return (dims, code, {"long_name": long_name, "units": "1",
-                         "flag_values": np.arange(len(THRESHOLD_MEANINGS), dtype=np.int8),
-                         "flag_meanings": " ".join(THRESHOLD_MEANINGS), "status_of": "threshold"})
+    return (dims, code, {**_attrs(long_name, "1"), **_flags(THRESHOLD_MEANINGS, "threshold")})
 
 
 def reasons(dims, values, long_name: str) -> tuple:
     """A Dataset variable of strings (``""`` where there is nothing to say)."""
     return (dims, np.asarray(values, dtype=object).astype(str).astype(object),
-            {"long_name": long_name, "units": "1"})
+            _attrs(long_name, "1"))
 
 
 def run_log(parts: list[tuple[ThresholdBracket, dict[str, np.ndarray]]], value_units: str,
@@ -123,11 +151,11 @@ def run_log(parts: list[tuple[ThresholdBracket, dict[str, np.ndarray]]], value_u
             labels[name].append(np.asarray(per_problem[name])[bracket.probe_problem])
     join = (lambda arrays, dtype=float: np.concatenate(arrays).astype(dtype) if arrays
             else np.zeros(0, dtype))
-    out = {"run_value": ("run", join(value), attrs("value of the swept parameter", value_units)),
-           "run_end_time": ("run", join(end), attrs("end time of the run", "s")),
+    out = {"run_value": ("run", join(value), _attrs("value of the swept parameter", value_units)),
+           "run_end_time": ("run", join(end), _attrs("end time of the run", "s")),
            "run_status": trajectory_status("run", join(status, np.int8),
                                            "how the run of the threshold search ended"),
-           "run_t_stop": ("run", join(t_stop), attrs("time the run stopped (divergence or "
+           "run_t_stop": ("run", join(t_stop), _attrs("time the run stopped (divergence or "
                                                      "solver failure; NaN if it reached the "
                                                      "end)", "s"))}
     for name, long_name in label_names.items():
@@ -136,6 +164,6 @@ def run_log(parts: list[tuple[ThresholdBracket, dict[str, np.ndarray]]], value_u
         if data.dtype.kind in "OUS":
             out[f"run_{name}"] = reasons("run", data, long_name)
         else:
-            out[f"run_{name}"] = ("run", data, attrs(long_name, "1"))
+            out[f"run_{name}"] = ("run", data, _attrs(long_name, "1"))
     return out
 
