@@ -1,13 +1,20 @@
-"""Table 3: Jacobian eigenvalues and the type of the equilibrium under a steady wind."""
+"""Table 3: Jacobian eigenvalues and the type of the equilibrium under a steady wind.
+
+The equilibrium is found by Newton's method from the origin.  Where Newton does not
+reach one (no convergence, a singular Jacobian, a non-finite iterate) the case is a
+result all the same: the equilibrium, eigenvalues and modes are NaN, the
+classification ``"not found"``, every claim NaN with the reason as its note, and the
+reason is kept in ``equilibrium_reason``.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 import xarray as xr
 
-from ..engine import (classify_equilibrium, newton_equilibrium, oscillation_modes,
-                      sorted_eigenvalues)
-from .common import DEG, ClaimSet, parameters_from_slice, rocket_system, wind_tag
+from ..engine import classify_equilibrium, oscillation_modes, sorted_eigenvalues
+from .common import (DEG, NOT_FOUND, ClaimSet, find_equilibrium, parameters_from_slice,
+                     reason_variable, rocket_system, wind_tag)
 
 __all__ = ["equilibrium_eigenvalues"]
 
@@ -16,26 +23,37 @@ def equilibrium_eigenvalues(slice_: dict, progress=None) -> xr.Dataset:
     """Equilibrium, eigenvalues, modes and classification for one wind case.
 
     Claims: ``eig.<fp>.<wind>.mode<k>.re|im`` [1/s, rad/s] and ``eig.<fp>.<wind>.class``
-    (passes when the equilibrium is a stable focus, as the paper finds for every case).
+    (passes when the equilibrium is a stable focus, as the paper finds for every case;
+    fails, NaN, when no equilibrium was found).
     """
     spec = slice_["study"]["spec"]
     fp, wy, wz = spec["feature_point"], float(spec["wy2"]), float(spec["wz2"])
     p = parameters_from_slice(slice_, wy2=wy, wz2=wz)
     system = rocket_system()
-    x_eq, iters = newton_equilibrium(system, p, np.zeros(4))
-    ev = sorted_eigenvalues(system.jacobian(x_eq, p))
-    kind = classify_equilibrium(ev)
-    modes = oscillation_modes(ev)
+    eq = find_equilibrium(system, p, np.zeros(4))
+    x_eq, iters = eq.state, eq.iterations
+    n = system.dimension
+    if eq.found:
+        ev = sorted_eigenvalues(system.jacobian(x_eq, p))
+        kind = classify_equilibrium(ev)
+        modes = oscillation_modes(ev)
+    else:
+        ev, kind = np.full(n, np.nan + 1j * np.nan), NOT_FOUND
+        modes = np.full(n // 2, np.nan + 1j * np.nan)
     if progress:
-        progress(f"{fp} wy2={wy:g} wz2={wz:g} m/s: {kind}, Newton {iters} iterations")
+        progress(f"{fp} wy2={wy:g} wz2={wz:g} m/s: " + (f"{kind}, Newton {iters} iterations"
+                                                        if eq.found else eq.reason))
 
     prefix = f"eig.{fp.lower()}.{wind_tag(wy, wz)}"
     claims = ClaimSet()
     for k, lam in enumerate(modes, start=1):
-        claims.add(f"{prefix}.mode{k}.re", lam.real, "s-1", note="real part of the pair")
-        claims.add(f"{prefix}.mode{k}.im", lam.imag, "rad s-1", note="frequency of the pair")
-    claims.add(f"{prefix}.class", float(kind == "stable focus"), "1",
-               passed=kind == "stable focus", note=f"equilibrium is a {kind}")
+        claims.add(f"{prefix}.mode{k}.re", lam.real, "s-1",
+                   note="real part of the pair" if eq.found else eq.reason)
+        claims.add(f"{prefix}.mode{k}.im", lam.imag, "rad s-1",
+                   note="frequency of the pair" if eq.found else eq.reason)
+    claims.add(f"{prefix}.class", float(kind == "stable focus") if eq.found else np.nan, "1",
+               passed=kind == "stable focus",
+               note=f"equilibrium is a {kind}" if eq.found else eq.reason)
 
     eig = np.arange(ev.size)
     mode = np.arange(1, modes.size + 1)
@@ -57,7 +75,10 @@ def equilibrium_eigenvalues(slice_: dict, progress=None) -> xr.Dataset:
             "mode_frequency": ("mode", modes.imag, {"long_name": "imaginary part of complex "
                                                     "pair", "units": "rad s-1"}),
             "classification": ((), kind, {"long_name": "type of the equilibrium", "units": "1"}),
-            "newton_iterations": ((), iters, {"long_name": "Newton iterations", "units": "1"}),
+            "newton_iterations": ((), iters, {"long_name": "Newton iterations (0 when no "
+                                              "equilibrium was found)", "units": "1"}),
+            "equilibrium_reason": reason_variable((), eq.reason, "why the equilibrium is NaN "
+                                                  "(empty where it was found)"),
         },
         coords={
             "state": ("state", list(system.state_names), {"long_name": "state component"}),

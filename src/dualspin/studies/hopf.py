@@ -15,6 +15,14 @@ motion actually goes.  How that run ended is kept (``long_status``: reached the 
 diverged, or the solver failed — step size underflow, or the optional setting
 ``max_steps`` reached — with the stop time ``long_t_stop``); a run that failed inside
 the paper's window gives no protocol amplitude.
+
+Where the model gives no answer the study records one all the same: an equilibrium
+branch lost (Newton fails at the first density, or the continuation cannot go on) is
+NaN from there on with the reason in ``equilibrium_reason``, and the Hopf point is
+sought on the part found; a Hopf point that is not found, or could not be refined,
+is NaN with ``hopf_reason`` (likewise the one without wind, ``calm_hopf_reason``); an
+equilibrium not found at the portrait density leaves its eigenvalues NaN
+(``portrait_equilibrium_reason``).
 """
 
 from __future__ import annotations
@@ -26,16 +34,18 @@ import numpy as np
 import xarray as xr
 
 from .. import config as cfg
-from ..engine import NewtonError, continue_equilibrium, newton_equilibrium, oscillation_modes
+from ..engine import ContinuationError, NewtonError, oscillation_modes
 from ..engine.batch import integrate_batch, sample_grid
-from ..engine.hopf import (HopfError, detect_hopf, eigenvalues_along_branch,
-                           hopf_points_on_branch)
-from ..engine.outcomes import DIVERGED, FAILED, failure_causes
+from ..engine.equilibria import EquilibriumBranch
+from ..engine.hopf import HopfError, detect_hopf, hopf_points_on_branch
+from ..engine.outcomes import failure_causes
 from ..engine.periodic import ShootingError, continue_cycles_from_hopf
 from ..model.compiled import parameter_vector
 from . import outcomes
-from .common import (DEG, ClaimSet, attrs, case_parameters, parameter_grid,
+from .common import (DEG, ClaimSet, attrs, branch_eigenvalues, case_parameters,
+                     find_equilibrium, follow_branch, parameter_grid, reason_variable,
                      rocket_compiled_system, rocket_system)
+from .outcomes import DIVERGED, FAILED
 
 __all__ = ["hopf_study"]
 
@@ -65,23 +75,28 @@ def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
     br = settings["branch"]
     rho = parameter_grid(br["start"], br["stop"], br["step"])
 
-    x_start, _ = newton_equilibrium(system, p.replace(density=float(rho[0])), np.zeros(4))
-    branch = continue_equilibrium(system, p, "density", rho, x_start)
-    ev = eigenvalues_along_branch(system, branch, p)
+    branch, eq_reason = _equilibrium_branch(system, p, rho)
+    found = eq_reason == ""
+    ev = _eigenvalues(system, p, branch)
     modes = np.full((rho.size, 2), np.nan + 0j)
-    for k, row in enumerate(ev):
-        up = oscillation_modes(row)[:2]
+    for k in np.flatnonzero(found):
+        up = oscillation_modes(ev[k])[:2]
         modes[k, :up.size] = up
-    log(f"equilibrium followed over {rho.size} densities; largest Re(lambda) "
-        f"{np.nanmax(ev.real):.4g} 1/s")
+    log(f"equilibrium followed over {int(found.sum())} of {rho.size} densities"
+        + (f"; largest Re(lambda) {np.max(ev[found].real):.4g} 1/s" if found.any() else "")
+        + ("" if found.all() else f"; {eq_reason[~found][0]}"))
 
-    hopfs = hopf_points_on_branch(system, p, branch, ev)
-    hopf = max(hopfs, key=lambda h: h.value) if hopfs else None
-    calm_hopf = None
+    hopf, hopf_reason = _hopf_point(system, p, branch, ev, eq_reason)
+    calm_hopf, calm_reason = None, ""
     if "wind_shift" in spec.get("claims", {}):
         calm = p.replace(wx2=0.0, wy2=0.0, wz2=0.0)
-        calm_hopfs = detect_hopf(system, calm, "density", rho, np.zeros(4), lyapunov=False)
+        try:
+            calm_hopfs = detect_hopf(system, calm, "density", rho, np.zeros(4), lyapunov=False)
+        except (ContinuationError, NewtonError, HopfError) as exc:
+            calm_hopfs, calm_reason = [], f"no Hopf point without the wind: {exc}"
         calm_hopf = max(calm_hopfs, key=lambda h: h.value) if calm_hopfs else None
+        if calm_hopf is None and not calm_reason:
+            calm_reason = "no complex pair crosses the imaginary axis without the wind"
     cycles = None
     n_cycles = int(spec.get("cycle_steps", settings["cycle_steps"]))
     if hopf is not None and n_cycles > 0:
@@ -119,24 +134,83 @@ def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
     amp_protocol = math.nan if failed_in_window else _half_range(strobe[:, 0]) * DEG
     tail = long.sample_time >= t_long - LONG_TAIL
     amp_long = math.nan if long.diverged[0] else _half_range(long.samples[0, tail, 0]) * DEG
-    x_eq_p, _ = newton_equilibrium(system, p.replace(density=rho_p), branch.state[0])
-    lam_p = oscillation_modes(np.linalg.eigvals(system.jacobian(x_eq_p, p.replace(density=rho_p))))
+    p_rho = p.replace(density=rho_p)
+    eq_p = find_equilibrium(system, p_rho, branch.state[0] if found[0] else np.zeros(4))
+    lam_p = (oscillation_modes(np.linalg.eigvals(system.jacobian(eq_p.state, p_rho)))
+             if eq_p.found else np.full(2, np.nan + 1j * np.nan))
+    lam_text = (f"Re(lambda) at rho = {rho_p:g}: {', '.join(f'{l.real:.3g}' for l in lam_p)} 1/s"
+                if eq_p.found else f"no Re(lambda) at rho = {rho_p:g}: {eq_p.reason}")
     log(f"rho = {rho_p:g}: half-range of delta1 {amp_protocol:.3f} deg in the paper's window, "
-        f"{amp_long:.3g} deg at the end of {t_long:g} s; Re(lambda) = "
-        f"{', '.join(f'{l.real:.4g}' for l in lam_p)} 1/s")
+        f"{amp_long:.3g} deg at the end of {t_long:g} s; {lam_text}")
 
     ds = _dataset(rho, branch, modes, hopf, cycles, portrait_time, portrait, long, rho_p,
                   amp_protocol, amp_long, spec, case, x0)
-    claims = _claims(spec.get("claims", {}), hopf, cycles, rho_p, amp_protocol, amp_long, lam_p,
-                     t_win, t_tr, dt_paper, t_long, long, failure_causes(long, max_steps)[0])
+    ds["equilibrium_reason"] = reason_variable("density", eq_reason, "why the equilibrium is "
+                                               "NaN (empty where it was found)")
+    ds["hopf_reason"] = reason_variable((), hopf_reason, "why there is no Hopf point (empty "
+                                        "where there is one)")
+    ds["portrait_equilibrium_reason"] = reason_variable(
+        (), eq_p.reason, "why the equilibrium at the portrait density is NaN (empty where it "
+        "was found)")
+    claims = _claims(spec.get("claims", {}), hopf, hopf_reason, cycles, rho_p, amp_protocol,
+                     amp_long, lam_text, t_win, t_tr, dt_paper, t_long, long,
+                     failure_causes(long, max_steps)[0])
     if "wind_shift" in spec.get("claims", {}):
+        ds["calm_hopf_reason"] = reason_variable((), calm_reason, "why there is no Hopf point "
+                                                 "without the wind (empty where there is one)")
         shift = (hopf.value / calm_hopf.value - 1.0) if hopf and calm_hopf else math.nan
+        missing = "; ".join(r for r in (hopf_reason, calm_reason) if r)
         claims.add(spec["claims"]["wind_shift"], shift, "1",
                    passed=None if np.isfinite(shift) else False,
                    note=(f"Hopf point {hopf.value:.6f} kg/m3 with this wind against "
                          f"{calm_hopf.value:.6f} kg/m3 without") if np.isfinite(shift) else
-                   "a Hopf point is missing with or without the wind")
+                   f"a Hopf point is missing with or without the wind: {missing}")
     return xr.merge([ds, claims.to_dataset()], combine_attrs="override") if claims.ids else ds
+
+
+def _equilibrium_branch(system, p, rho: np.ndarray) -> tuple[EquilibriumBranch, np.ndarray]:
+    """The equilibrium followed in density from Newton's solution at ``rho[0]``; NaN with
+    (K,) reasons where it was not found (everywhere, if Newton fails at ``rho[0]``)."""
+    start = find_equilibrium(system, p.replace(density=float(rho[0])),
+                             np.zeros(system.dimension))
+    if start.found:
+        return follow_branch(system, p, "density", rho, start.state)
+    nan = np.full((rho.size, system.dimension), np.nan)
+    return (EquilibriumBranch("density", rho, nan, np.zeros(rho.size, dtype=int)),
+            np.full(rho.size, f"at density = {rho[0]:.10g}: {start.reason}", dtype=object))
+
+
+def _eigenvalues(system, p, branch: EquilibriumBranch) -> np.ndarray:
+    """(K, n) Jacobian eigenvalues along ``branch`` (decreasing imaginary part); NaN where
+    the branch was not found."""
+    with np.errstate(invalid="ignore"):
+        jac = np.stack([system.jacobian(np.asarray(x, float),
+                                        system.with_parameter(p, branch.name, mu))
+                        for mu, x in zip(branch.parameter, branch.state)])
+    return branch_eigenvalues(jac)
+
+
+def _hopf_point(system, p, branch: EquilibriumBranch, ev: np.ndarray,
+                eq_reason: np.ndarray) -> tuple:
+    """The Hopf point of largest density on the part of ``branch`` found (a leading run
+    of its points), or None, with the reason there is none (``""`` when there is one)."""
+    lost_at = np.flatnonzero(eq_reason != "")
+    n_found = int(lost_at[0]) if lost_at.size else eq_reason.size
+    lost = f"; {eq_reason[n_found]}" if lost_at.size else ""
+    if n_found == 0:
+        return None, f"no equilibrium branch to look on: {eq_reason[0]}"
+    found = EquilibriumBranch(branch.name, branch.parameter[:n_found], branch.state[:n_found],
+                              branch.iterations[:n_found])
+    try:
+        hopfs = hopf_points_on_branch(system, p, found, ev[:n_found])
+    except (HopfError, NewtonError, ContinuationError) as exc:
+        return None, f"the Hopf point could not be refined: {exc}{lost}"
+    if hopfs:
+        return max(hopfs, key=lambda h: h.value), ""
+    where = ("on the branch" if not lost else
+             f"on the part of the branch found ({branch.name} = {found.parameter[0]:.6g} to "
+             f"{found.parameter[-1]:.6g})")
+    return None, f"no complex pair crosses the imaginary axis {where}{lost}"
 
 
 def _cycle_amplitude_at(cycles, rho_p: float) -> tuple[float, str]:
@@ -152,13 +226,12 @@ def _cycle_amplitude_at(cycles, rho_p: float) -> tuple[float, str]:
     return math.nan, ""
 
 
-def _claims(wanted, hopf, cycles, rho_p, amp_protocol, amp_long, lam_p, t_win, t_tr, dt_paper,
-            t_long, long, cause="") -> ClaimSet:
+def _claims(wanted, hopf, hopf_reason, cycles, rho_p, amp_protocol, amp_long, lam_text, t_win,
+            t_tr, dt_paper, t_long, long, cause="") -> ClaimSet:
     claims = ClaimSet()
     if "hopf_point" in wanted:
         if hopf is None:
-            claims.add(wanted["hopf_point"], math.nan, "kg m-3", passed=False,
-                       note="no complex pair crosses the imaginary axis on the branch")
+            claims.add(wanted["hopf_point"], math.nan, "kg m-3", passed=False, note=hopf_reason)
         else:
             claims.add(wanted["hopf_point"], hopf.value, "kg m-3",
                        note=f"Re(lambda) = 0 solved along the equilibrium branch: omega = "
@@ -168,7 +241,8 @@ def _claims(wanted, hopf, cycles, rho_p, amp_protocol, amp_long, lam_p, t_win, t
         claims.add(wanted["lyapunov"], hopf.l1 if hopf else math.nan, "1",
                    passed=None if hopf else False,
                    note=(f"{hopf.criticality} Hopf bifurcation (l1 = {hopf.l1:.4g} +- "
-                         f"{hopf.l1_error:.2g}, Kuznetsov's normalisation)") if hopf else "no Hopf point")
+                         f"{hopf.l1_error:.2g}, Kuznetsov's normalisation)") if hopf else
+                   f"no Hopf point: {hopf_reason}")
     if "cycle_amplitude" in wanted:
         amp_c, kind = _cycle_amplitude_at(cycles, rho_p)
         if np.isfinite(amp_c):
@@ -187,8 +261,7 @@ def _claims(wanted, hopf, cycles, rho_p, amp_protocol, amp_long, lam_p, t_win, t
                f"half-range over the last {LONG_TAIL:g} s of a {t_long:g}-s run")
         claims.add(wanted["cycle_amplitude"], amp_long, "deg",
                    passed=None if np.isfinite(amp_long) else False,
-                   note=f"{end}; Re(lambda) at rho = {rho_p:g}: "
-                        f"{', '.join(f'{l.real:.3g}' for l in lam_p)} 1/s; {cyc}")
+                   note=f"{end}; {lam_text}; {cyc}")
     if "fold" in wanted:
         folds = cycles.folds if cycles is not None else []
         f = folds[0] if folds else None

@@ -6,7 +6,9 @@ settles towards, the centre (mid-range) and half-range of δ1 and δ2 over the w
 window (the quantities the paper reads off its figure), and how the run ended
 (``status``: reached the end, diverged, or the solver failed — step size underflow,
 or the optional setting ``max_steps`` reached — with the stop time ``t_stop``).  A
-failed run covers only part of the window, so its centre and half-range are NaN.
+failed run covers only part of the window, so its centre and half-range are NaN.  An
+equilibrium Newton does not reach from the origin is NaN, with the reason in
+``equilibrium_reason``.
 
 When a case varies a single wind component, the study states the paper's readings of
 Fig. 3 as claims on the angle that component acts on (δ1 for w_y2, δ2 for w_z2):
@@ -25,13 +27,13 @@ import numpy as np
 import xarray as xr
 
 from .. import config as cfg
-from ..engine import NewtonError, newton_equilibrium
 from ..engine.batch import integrate_batch
-from ..engine.outcomes import DIVERGED, FAILED
 from ..model import total_angle_of_attack
 from ..model.compiled import parameter_vector
 from . import outcomes
-from .common import DEG, ClaimSet, attrs, parameters_from_slice, rocket_compiled_system, rocket_system
+from .common import (DEG, ClaimSet, attrs, find_equilibrium, parameters_from_slice,
+                     reason_variable, rocket_compiled_system, rocket_system)
+from .outcomes import DIVERGED, FAILED
 
 __all__ = ["phase_trajectories"]
 
@@ -54,13 +56,11 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
     sol = integrate_batch(rocket_compiled_system(), pv, x0, t_end, sample_interval=dt,
                           max_steps=max_steps)
     diverged, failed = sol.status == DIVERGED, sol.status == FAILED
-    eq = []
+    eq, eq_reason = [], []
     for k, (wind, p) in enumerate(zip(winds, params)):
-        try:
-            x_eq, _ = newton_equilibrium(system, p, np.zeros(4))
-        except NewtonError:
-            x_eq = np.full(4, np.nan)   # no equilibrium near the origin: recorded as NaN
-        eq.append(x_eq)
+        found = find_equilibrium(system, p, np.zeros(4))   # NaN with its reason if not found
+        eq.append(found.state)
+        eq_reason.append(found.reason)
         if progress:
             status = (f"diverged at t = {sol.final_time[k]:.3f} s" if diverged[k] else
                       f"solver failure at t = {sol.final_time[k]:.3f} s" if failed[k] else
@@ -85,6 +85,8 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
                           attrs("total angle of attack", "deg")),
             "delta1_eq": ("run", eq[:, 0] * DEG, attrs("equilibrium pitch angle of attack", "deg")),
             "delta2_eq": ("run", eq[:, 1] * DEG, attrs("equilibrium yaw angle of attack", "deg")),
+            "equilibrium_reason": reason_variable("run", eq_reason, "why the equilibrium is NaN "
+                                                  "(empty where it was found)"),
             "centre": (("run", "angle"), centre, attrs("mid-range of the angle over the window", "deg")),
             "half_range": (("run", "angle"), half_range,
                            attrs("half of the range of the angle over the window", "deg")),
