@@ -16,6 +16,14 @@ problem linearised at the optimum, ``Δθ = argmin ‖S Δθ − ε‖`` with th
 ``S = ∂λ/∂θ`` from central differences; a test checks this against full nonlinear
 refits.  ``checks`` refit with one more parameter free (e.g. the FP1 Magnus
 coefficient, or d): each should land on its configured value.
+
+A fit may leave the model's range: a trial value outside a parameter's allowed
+values (a length ≤ 0, say) or one at which Newton finds no equilibrium for some case
+of Table 3 (:class:`FitError`).  For a check that is a result, the check failed: its
+value and spread are NaN, the reason is kept in ``check_reason`` and in the claim's
+note, and the other checks go on.  For the main fit it is an error naming the fitted
+parameters and the values at which the fit left the range: without it there is no
+fitted value, no residual and no spread, nothing to write.
 """
 
 from __future__ import annotations
@@ -28,12 +36,16 @@ import xarray as xr
 from scipy.optimize import least_squares
 
 from .. import config as cfg
-from ..engine import newton_equilibrium, oscillation_modes, sorted_eigenvalues
-from ..model import FIELD_SPECS
+from ..engine import NewtonError, newton_equilibrium, oscillation_modes, sorted_eigenvalues
+from ..model import FIELD_SPECS, ParameterError
 from ..paper import paper_claims
-from .common import ClaimSet, rocket_system
+from .common import ClaimSet, reason_variable, rocket_system
 
-__all__ = ["calibrate", "table3_entries", "Table3Entry"]
+__all__ = ["calibrate", "table3_entries", "Table3Entry", "FitError"]
+
+
+class FitError(ParameterError):
+    """A least-squares fit tried values of its free parameters outside the model's range."""
 
 _CLAIM = re.compile(r"^eig\.(?P<fp>[^.]+)\.(?:wy(?P<wy>[\dp]+))?(?:wz(?P<wz>[\dp]+))?"
                     r"\.mode(?P<mode>\d)\.(?P<part>re|im)$")
@@ -80,12 +92,23 @@ class _Model:
         return np.array([getattr(cfg.parameters_for(self.slice, fp or first), name)
                          for name, fp in self.free], dtype=float)
 
+    def describe(self, theta: np.ndarray) -> str:
+        """``mass = 45.9 kg, length = 2.91 m``: free parameters and values in words."""
+        return ", ".join(f"{n}{f'.{fp.lower()}' if fp else ''} = {float(v):.6g} {_unit(n)}"
+                         for (n, fp), v in zip(self.free, theta))
+
     def predict(self, theta: np.ndarray) -> np.ndarray:
+        """Table 3 at the free parameters ``theta``; :class:`FitError` outside the model's
+        range (a parameter not allowed, or no equilibrium found by Newton)."""
         modes = {}
         for fp, wy, wz in self.cases:
             over = {n: float(v) for (n, f), v in zip(self.free, theta) if f in (None, fp)}
-            p = cfg.parameters_for(self.slice, fp, wy2=wy, wz2=wz, **over)
-            x, _ = newton_equilibrium(self.system, p, self._guess[(fp, wy, wz)])
+            try:
+                p = cfg.parameters_for(self.slice, fp, wy2=wy, wz2=wz, **over)
+                x, _ = newton_equilibrium(self.system, p, self._guess[(fp, wy, wz)])
+            except (ParameterError, NewtonError) as exc:
+                raise FitError(f"left the model's range at {self.describe(theta)} "
+                               f"({fp}, wy2 = {wy:g}, wz2 = {wz:g} m/s): {exc}") from None
             self._guess[(fp, wy, wz)] = x
             modes[(fp, wy, wz)] = oscillation_modes(sorted_eigenvalues(self.system.jacobian(x, p)))
         vals = []
@@ -114,11 +137,15 @@ def sensitivity(model: _Model, theta: np.ndarray, rel_step: float = 1e-5) -> np.
 
 
 def _fit_with_spread(model, entries, used, start, rounding, n, rng):
-    """Best fit and ``n`` linearised refits on tables perturbed within ±rounding."""
+    """Best fit and ``n`` linearised refits on tables perturbed within ±rounding.
+
+    The perturbations are drawn first, so that a fit that fails (:class:`FitError`)
+    leaves the random draws of the fits after it as they would be.
+    """
     target = np.array([e.value for e in entries])
+    eps = rng.uniform(-rounding, rounding, (n, target.size))[:, used]
     best = _fit(model, target, used, start)
     s_used = sensitivity(model, best)[used]
-    eps = rng.uniform(-rounding, rounding, (n, target.size))[:, used]
     delta = np.linalg.lstsq(s_used, eps.T, rcond=None)[0].T
     return best, best + delta.reshape(n, best.size)
 
@@ -138,7 +165,13 @@ def calibrate(slice_: dict, progress=None) -> xr.Dataset:
     model = _Model(slice_, entries, free)
     default = model.default()
     # Start well away from the configured values so the fit cannot inherit them.
-    best, refits = _fit_with_spread(model, entries, used, 0.8 * default, rounding, n_pert, rng)
+    try:
+        best, refits = _fit_with_spread(model, entries, used, 0.8 * default, rounding, n_pert,
+                                        rng)
+    except FitError as exc:
+        raise FitError(f"calibration case {slice_['study']['case']!r}: the least-squares fit of "
+                       f"{', '.join(spec['fit'])} to Table 3 {exc}; no calibration can be "
+                       f"written (check the configured fit, exclude and feature points)") from None
     predicted = model.predict(best)
     if progress:
         progress(f"fit {spec['fit']} = {best.round(5).tolist()} ({n_pert} perturbed refits)")
@@ -157,16 +190,26 @@ def calibrate(slice_: dict, progress=None) -> xr.Dataset:
         cfree = free + [(chk["free"], fp)]
         cmodel = _Model(slice_, entries, cfree)
         cdefault = cmodel.default()
-        cbest, crefits = _fit_with_spread(cmodel, entries, used, 0.8 * cdefault, rounding,
-                                          n_pert, rng)
+        label = chk["free"] + (f".{fp.lower()}" if fp else "")
+        try:
+            cbest, crefits = _fit_with_spread(cmodel, entries, used, 0.8 * cdefault, rounding,
+                                              n_pert, rng)
+        except FitError as exc:
+            why = f"the refit with {chk['free']} free {exc}"
+            claims.add(f"calibration.check.{label}", np.nan, _unit(chk["free"]), passed=False,
+                       note=f"free fit with {spec['fit']}; configured {cdefault[-1]:g}; failed: "
+                            f"{why}")
+            check_rows.append((label, np.nan, np.nan, np.nan, cdefault[-1], why))
+            if progress:
+                progress(f"check {label}: failed: {why}")
+            continue
         s = crefits[:, -1].std(ddof=1) if n_pert > 1 else np.nan
         h = np.ptp(crefits[:, -1]) / 2 if n_pert else np.nan
-        label = chk["free"] + (f".{fp.lower()}" if fp else "")
         claims.add(f"calibration.check.{label}", cbest[-1], _unit(chk["free"]),
                    passed=abs(cbest[-1] - cdefault[-1]) <= max(3 * s, h),
                    note=f"free fit with {spec['fit']}; configured {cdefault[-1]:g}; "
                         f"refit sd {s:.3g}, half-range {h:.3g}")
-        check_rows.append((label, cbest[-1], s, h, cdefault[-1]))
+        check_rows.append((label, cbest[-1], s, h, cdefault[-1], ""))
         if progress:
             progress(f"check {label}: {cbest[-1]:.5g} +- {s:.2g} (configured {cdefault[-1]:g})")
 
@@ -207,7 +250,7 @@ def calibrate(slice_: dict, progress=None) -> xr.Dataset:
 
 def _checks_dataset(rows) -> xr.Dataset:
     """The identifiability checks: one row per extra free parameter."""
-    label, value, sd, half, configured = (list(col) for col in zip(*rows))
+    label, value, sd, half, configured, why = (list(col) for col in zip(*rows))
     return xr.Dataset(
         {
             "check_value": ("check", value, {"long_name": "value of the extra free parameter",
@@ -218,6 +261,8 @@ def _checks_dataset(rows) -> xr.Dataset:
                                                        "refits", "units": "see check"}),
             "check_configured": ("check", configured, {"long_name": "configured value",
                                                        "units": "see check"}),
+            "check_reason": reason_variable("check", why, "why the check failed to give a "
+                                            "value (empty where it gave one)"),
         },
         coords={"check": ("check", np.array(label, dtype=object),
                           {"long_name": "identifiability check (extra free parameter)"})},
