@@ -88,8 +88,9 @@ def test_run_one_case_from_the_config(tmp_path):
     out = tmp_path / "eig.nc"
     assert main(["-q", "run", "eigenvalues", "fp2_wy40", "--config", CONFIG, "--out", str(out)]) == 0
     ds = read_dataset(out)
+    # the numbers of the slice only: the digest the workflow's job records too
     assert ds.attrs["config_sha256"] == cfg.slice_sha256(
-        cfg.case_slice(cfg.load_config(CONFIG), "eigenvalues", "fp2_wy40"))
+        cfg.numeric_slice(cfg.case_slice(cfg.load_config(CONFIG), "eigenvalues", "fp2_wy40")))
     assert str(ds["classification"].values) == "stable focus"
 
 

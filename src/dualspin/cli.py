@@ -88,7 +88,8 @@ def _load_slice(args) -> dict:
                                   f"{args.study!r}/{args.case!r}")
         return slice_
     config = cfg.load_config(args.config, args.schema)
-    return cfg.case_slice(config, args.study, args.case)
+    # the same slice the workflow hands the job, so both record the same config_sha256
+    return cfg.numeric_slice(cfg.case_slice(config, args.study, args.case))
 
 
 def cmd_run(args) -> None:
