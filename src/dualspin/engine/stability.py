@@ -25,7 +25,15 @@ def sorted_eigenvalues(jac) -> np.ndarray:
     first, the one of larger frequency leading; pair ``k`` is then
     ``(λ[k], λ[n-1-k])`` for pairs ordered from the largest frequency.
     """
-    ev = np.linalg.eigvals(np.asarray(jac, dtype=float))
+    J = np.asarray(jac, dtype=float)
+    if J.ndim < 2 or J.shape[-1] != J.shape[-2]:
+        raise ValueError(f"jac must have shape (..., n, n), got {J.shape}")
+    bad = np.argwhere(~np.isfinite(J))
+    if bad.size:
+        where = tuple(int(i) for i in bad[0])
+        raise ValueError(f"jac{list(where)} = {float(J[where])!r}: the Jacobian must be finite "
+                         f"({bad.shape[0]} non-finite entries)")
+    ev = np.linalg.eigvals(J)
     order = np.lexsort((ev.real, -ev.imag), axis=-1)
     return np.take_along_axis(ev, order, axis=-1)
 
@@ -38,8 +46,20 @@ def oscillation_modes(eigenvalues) -> np.ndarray:
 
 
 def classify_equilibrium(eigenvalues, tol: float = 1e-9) -> str:
-    """Name the type of an equilibrium from its eigenvalues (one set, shape ``(n,)``)."""
-    ev = np.asarray(eigenvalues)
+    """Name the type of an equilibrium from its eigenvalues (one set, shape ``(n,)``).
+
+    ``tol`` (relative to ``max(1, max|λ|)``) is the band around the imaginary axis
+    counted as non-hyperbolic, and around the real axis counted as real.
+    """
+    ev = np.asarray(eigenvalues, dtype=complex)
+    if ev.ndim != 1 or ev.size < 1:
+        raise ValueError(f"eigenvalues must be one non-empty set, shape (n,), got {ev.shape}")
+    bad = np.flatnonzero(~np.isfinite(ev))
+    if bad.size:
+        raise ValueError(f"eigenvalues[{int(bad[0])}] = {complex(ev[bad[0]])!r}: every "
+                         "eigenvalue must be finite to classify the equilibrium")
+    if not (np.isfinite(tol) and 0 <= tol < 1):
+        raise ValueError(f"tol = {tol!r}: must be a number in [0, 1)")
     re = ev.real
     scale = max(1.0, float(np.max(np.abs(ev))))
     if np.any(np.abs(re) <= tol * scale):

@@ -36,6 +36,18 @@ class System:
     state_names: tuple[str, ...]
     divergence: Callable[[np.ndarray], float] | None = None
 
+    def __post_init__(self):
+        for name in ("rhs", "jacobian", "with_parameter"):
+            if not callable(getattr(self, name)):
+                raise TypeError(f"System.{name} = {getattr(self, name)!r}: must be callable")
+        if self.divergence is not None and not callable(self.divergence):
+            raise TypeError(f"System.divergence = {self.divergence!r}: must be callable or None")
+        names = self.state_names
+        if (not isinstance(names, tuple) or not names
+                or not all(isinstance(n, str) and n for n in names)):
+            raise ValueError(f"System.state_names = {names!r}: must be a non-empty tuple of "
+                             "non-empty strings, one per state component")
+
     @property
     def dimension(self) -> int:
         return len(self.state_names)

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from .checks import finite_state, positive_number, require_finite_rhs
 from .system import System
 
 __all__ = ["Trajectory", "integrate"]
@@ -35,14 +36,24 @@ class Trajectory:
 
 def integrate(system: System, p: Any, x0, t_end: float, dt: float, *, rtol: float = 1e-10,
               atol: float = 1e-12) -> Trajectory:
-    """Integrate from ``x0`` over ``[0, t_end]`` [s], sampling every ``dt`` [s]."""
-    if not (np.isfinite(t_end) and t_end > 0):
-        raise ValueError(f"t_end = {t_end!r}: must be a finite number > 0 [s]")
+    """Integrate from ``x0`` over ``[0, t_end]`` [s], sampling every ``dt`` [s].
+
+    Bad input (a state, a time or a tolerance that is not a finite number in range,
+    a non-finite parameter of ``p``, a right-hand side not finite at ``x0``) raises
+    :class:`ValueError`; a divergence of the motion is a result, not an error.
+    """
+    t_end = positive_number(t_end, "t_end", unit=" [s]")
+    try:
+        dt = float(dt)
+    except (TypeError, ValueError):
+        dt = float("nan")
     if not (np.isfinite(dt) and 0 < dt <= t_end):
         raise ValueError(f"dt = {dt!r}: must be a finite number in (0, t_end = {t_end}] [s]")
-    x0 = np.asarray(x0, dtype=float)
-    if x0.shape != (system.dimension,) or not np.all(np.isfinite(x0)):
-        raise ValueError(f"x0 = {x0.tolist()}: must be {system.dimension} finite numbers")
+    positive_number(rtol, "rtol")
+    positive_number(atol, "atol")
+    x0 = finite_state(system, x0, "x0")
+    # A NaN parameter would otherwise end the run at t = 0 and be reported as a divergence.
+    require_finite_rhs(system, p, x0, "x0")
     n = int(round(t_end / dt)) + 1
     t_eval = np.linspace(0.0, dt * (n - 1), n)
 
