@@ -1,42 +1,36 @@
-r"""Hopf bifurcations of equilibria and their first Lyapunov coefficient.
+r"""Hopf bifurcations of equilibria along a branch, with their first Lyapunov coefficient.
 
 Detection
     Along an equilibrium branch ``x*(μ)`` the eigenvalues of ``J(x*(μ), μ)`` are
     *tracked by continuity* (each eigenvalue is matched to the nearest one at the
     next parameter value, predicted by linear extrapolation), so that two complex
     pairs crossing the imaginary axis close to each other keep their identity.  A
-    Hopf point is bracketed wherever the real part of the upper member
-    (``Im λ > 0``) of a tracked pair changes sign, then refined by Brent's method on
-    ``μ ↦ Re λ(μ)``, every evaluation solving for the equilibrium by Newton.
+    Hopf point is where the real part of the upper member (``Im λ > 0``) of a
+    tracked pair passes through zero.  At each grid value ``Re λ`` is given a sign,
+    zero when ``|Re λ| ≤ 10⁻¹²·max|λ|`` (on the axis within rounding):
+
+    * opposite signs at two neighbouring values: a Hopf point between them, refined
+      by Brent's method on ``μ ↦ Re λ(μ)``, every evaluation solving for the
+      equilibrium by Newton;
+    * a run of zeros with opposite signs on either side, or a run that reaches the
+      first or the last grid value: one Hopf point at the grid value of the run
+      where ``|Re λ|`` is smallest (a run with the same sign on both sides is a
+      tangency, not a crossing, and the whole branch on the axis is no crossing).
+
+    So a Hopf point that lies exactly on a grid value, the first and the last
+    included, is found once.
+
+Crossing speed
+    ``d Re λ/dμ`` by a central difference, or by a second-order one-sided difference
+    into the grid (the bracket) at its ends, so that no parameter outside the
+    values asked for is evaluated.
 
 First Lyapunov coefficient
-    Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed. (Springer 2004):
-    the planar formula (3.20) of §3.5 in its n-dimensional projection form (ch. 5,
-    §10.2).  With ``A = J(x_H)``, ``A q = iω q``, ``Aᵀ p = −iω p``,
-    ``⟨p, q⟩ = p̄ᵀ q = 1``:
-
-    .. math::
-
-        l_1 = \frac{1}{2ω}\,\mathrm{Re}\Big[⟨p, C(q,q,\bar q)⟩
-              − 2⟨p, B(q, A^{-1}B(q,\bar q))⟩
-              + ⟨p, B(\bar q, (2iωI − A)^{-1}B(q,q))⟩\Big],
-
-    where ``B`` and ``C`` are the second and third derivatives of ``f`` as
-    symmetric multilinear forms.  They are computed here from finite differences
-    of the analytic Jacobian (one derivative order less than differencing ``f``):
-    ``B(u, v) = ∂_s J(x + s u) v`` by a central difference and ``C(u, u, w) =
-    ∂²_s J(x + s u) w`` by a central second difference, extended to complex
-    arguments by multilinearity (``C(q, q, ·)`` by polarisation over
-    ``Re q ± Im q``).  The difference step is chosen where l1 is stable under a
-    change of step (see :func:`first_lyapunov_coefficient`).
-
-    *Normalisation.*  ``q`` is scaled to ``⟨q, q⟩ = 1`` (Kuznetsov's choice) and
-    its phase is fixed so that ``Re q ⊥ Im q`` with ``‖Re q‖ ≥ ‖Im q‖`` (``Re q``
-    is the major axis of the linear ellipse).  ``l_1`` scales with ``|q|²``; only
-    its sign is invariant.  In this normalisation the Poincaré normal form is
-    ``ż = (β + iω) z + c_1 z|z|²`` with ``l_1 = Re c_1 / ω``, ``β = Re λ(μ)`` and
-    ``x ≈ x_H + 2 Re(z q)``; so, to leading order, a cycle exists where
-    ``β / l_1 < 0`` with radius ``ρ² = −β / (ω l_1)`` and component amplitudes
+    Kuznetsov's formula with ``⟨q, q⟩ = 1``, ``⟨p, q⟩ = 1``, its error estimate and
+    the degenerate points where it is refused: see :mod:`dualspin.engine.lyapunov`.
+    With the normal form ``ż = (β + iω) z + c_1 z|z|²``, ``l_1 = Re c_1 / ω``,
+    ``β = Re λ(μ)`` and ``x ≈ x_H + 2 Re(z q)``, a cycle exists to leading order where
+    ``β / l_1 < 0``, of radius ``ρ² = −β / (ω l_1)`` and component amplitudes
     ``2 ρ |q_i|`` (:meth:`HopfPoint.predicted_amplitude`).
 """
 
@@ -49,30 +43,21 @@ from typing import Any
 import numpy as np
 from scipy.optimize import brentq, linear_sum_assignment
 
+from .checks import finite_grid, finite_number, finite_state, positive_number, whole_number
 from .equilibria import (ContinuationError, EquilibriumBranch, NewtonError, continue_equilibrium,
                          newton_equilibrium)
+from .lyapunov import HopfError, first_lyapunov_coefficient, hopf_eigenvectors, lyapunov_coefficient
 from .stability import sorted_eigenvalues
 from .system import System
 
 __all__ = ["HopfError", "HopfPoint", "eigenvalues_along_branch", "track_eigenvalues",
            "detect_hopf", "hopf_points_on_branch", "refine_hopf", "first_lyapunov_coefficient",
-           "CRITICALITIES"]
+           "CRITICALITIES", "GRID_ZERO"]
 
 CRITICALITIES = ("supercritical", "subcritical", "degenerate")
 
-# Finite-difference steps.  C comes from second differences of J with step h along the
-# unit vectors Re q, Im q, Re q ± Im q, B from first differences with step h/10.  The
-# best h balances truncation, O(h²), against rounding, O(ε‖J‖/h²), and the latter
-# dominates when the nonlinearity is weak compared with the linear part (a rocket:
-# ‖J‖ ≈ ω² ≈ 300 s⁻² while l1 is set by trigonometric terms).  So by default l1 is
-# computed on a ladder of steps h = 10^(−2 − k/2)·max(1, ‖x_H‖∞), k = 0…6, and the value
-# is taken where two neighbouring steps agree best; their difference is the error
-# estimate.
-_LADDER = 10.0 ** (-2.0 - 0.5 * np.arange(7))
-
-
-class HopfError(RuntimeError):
-    """A Hopf point could not be refined (equilibrium or eigenvalue lost)."""
+#: ``|Re λ| ≤ GRID_ZERO·max|λ|`` at a grid value counts as on the imaginary axis.
+GRID_ZERO = 1e-12
 
 
 @dataclass(frozen=True)
@@ -92,15 +77,18 @@ class HopfPoint:
     crossing_speed:
         ``d Re λ / dμ`` at ``μ_H`` (transversality: must be non-zero).
     l1:
-        First Lyapunov coefficient in Kuznetsov's normalisation (module docstring).
+        First Lyapunov coefficient with ``⟨q, q⟩ = 1``, ``⟨p, q⟩ = 1`` (see
+        :mod:`dualspin.engine.lyapunov`); NaN when not computed.
     l1_error:
-        Estimate of the finite-difference error of ``l1`` (difference between two
-        neighbouring steps, see :func:`first_lyapunov_coefficient`).
+        Upper estimate of the error of ``l1``: finite-difference truncation and
+        rounding, the linear solves and the eigen-decomposition
+        (:mod:`dualspin.engine.lyapunov`); ``|l1| > l1_error`` always, a point where
+        it is not being refused as a Bautin point.
     criticality:
         ``"supercritical"`` (``l1 < 0``: stable cycles on the side where the
         equilibrium is unstable), ``"subcritical"`` (``l1 > 0``: unstable cycles on
-        the side where it is stable) or ``"degenerate"`` (``|l1|`` not above ten
-        times ``l1_error``: a Bautin point within numerical accuracy).
+        the side where it is stable), or ``"degenerate"`` when ``l1`` was not
+        computed (``lyapunov=False``), so that the normal form does not tell.
     eigenvector:
         ``q``, ``A q = iω q``, ``⟨q, q⟩ = 1``, ``Re q ⊥ Im q``, shape ``(n,)`` complex.
     adjoint:
@@ -167,6 +155,11 @@ def track_eigenvalues(eigenvalues) -> np.ndarray:
     ev = np.asarray(eigenvalues, dtype=complex)
     if ev.ndim != 2:
         raise ValueError(f"eigenvalues must have shape (K, n), got {ev.shape}")
+    bad = np.argwhere(~np.isfinite(ev))
+    if bad.size:
+        k, j = (int(i) for i in bad[0])
+        raise ValueError(f"eigenvalues[{k}, {j}] = {complex(ev[k, j])!r}: every eigenvalue must "
+                         "be finite")
     out = np.empty_like(ev)
     out[0] = ev[0]
     for k in range(1, ev.shape[0]):
@@ -176,9 +169,38 @@ def track_eigenvalues(eigenvalues) -> np.ndarray:
     return out
 
 
-def _crosses(a: complex, b: complex) -> bool:
-    """Upper member of a complex pair whose real part changes sign from ``a`` to ``b``."""
-    return a.imag > 0 and b.imag > 0 and (a.real < 0) != (b.real < 0)
+def _crossings(column: np.ndarray, scale: np.ndarray) -> list[tuple[str, int]]:
+    """Where ``Re`` of one tracked eigenvalue passes through zero (module docstring).
+
+    ``column[k]`` is the eigenvalue at grid value ``k`` and ``scale[k]`` the largest
+    ``|λ|`` there.  Returns ``("between", k)`` for a sign change between values ``k``
+    and ``k + 1`` and ``("at", k)`` for a zero at value ``k``, only where the
+    eigenvalue is the upper member of a complex pair.
+    """
+    K = column.size
+    upper = column.imag > 0
+    sign = np.where(np.abs(column.real) <= GRID_ZERO * scale, 0, np.sign(column.real))
+    found: list[tuple[str, int]] = []
+    k = 0
+    while k < K:
+        if not upper[k]:
+            k += 1
+            continue
+        if sign[k] != 0:
+            if k + 1 < K and upper[k + 1] and sign[k + 1] == -sign[k]:
+                found.append(("between", k))
+            k += 1
+            continue
+        end = k
+        while end < K and upper[end] and sign[end] == 0:
+            end += 1
+        before = sign[k - 1] if k > 0 and upper[k - 1] else 0
+        after = sign[end] if end < K and upper[end] else 0
+        touches_end = k == 0 or end == K
+        if (touches_end and not (k == 0 and end == K)) or before * after < 0:
+            found.append(("at", k + int(np.argmin(np.abs(column[k:end].real)))))
+        k = end
+    return found
 
 
 def detect_hopf(system: System, p: Any, name: str, values, x0, *, rtol: float = 1e-10,
@@ -186,18 +208,31 @@ def detect_hopf(system: System, p: Any, name: str, values, x0, *, rtol: float = 
                 **newton_kw) -> list[HopfPoint]:
     """Hopf points of the equilibrium branch followed through ``values`` of ``name``.
 
-    ``values`` must be monotone and fine enough that the tracked eigenvalues move
-    less between grid points than their separation; ``x0`` is a guess for the
-    equilibrium at ``values[0]``.  Each bracket with a sign change of ``Re λ`` of a
-    complex pair is refined by :func:`refine_hopf` to ``|Δμ| ≤ rtol·max|μ|`` (the two
-    pairs of a bracket where two cross are refined separately).
+    ``values`` must be finite, strictly monotone and fine enough that the tracked
+    eigenvalues move less between grid points than their separation; ``x0`` is a
+    guess for the equilibrium at ``values[0]``.  Each bracket with a sign change of
+    ``Re λ`` of a complex pair is refined by :func:`refine_hopf` to
+    ``|Δμ| ≤ rtol·max|μ|`` (the two pairs of a bracket where two cross are refined
+    separately); a Hopf point on a grid value is taken there (module docstring).
     Returned in the order of ``values``.  A real eigenvalue changing sign (fold or
-    branch point) is not a Hopf point and is ignored.
+    branch point) is not a Hopf point and is ignored.  With ``lyapunov=True`` a
+    degenerate Hopf point raises :class:`HopfError` (see
+    :func:`~dualspin.engine.lyapunov.lyapunov_coefficient`).
     """
-    branch = continue_equilibrium(system, p, name, np.asarray(values, dtype=float), x0,
+    _check_refinement(rtol, fd_step)
+    branch = continue_equilibrium(system, p, name, finite_grid(values, "values"), x0,
                                   **newton_kw)
     return hopf_points_on_branch(system, p, branch, rtol=rtol, lyapunov=lyapunov,
                                  fd_step=fd_step, **newton_kw)
+
+
+def _check_refinement(rtol: float, fd_step: float | None) -> None:
+    # brentq is given rtol/10 and itself needs at least 4 eps.
+    lo = 40 * np.finfo(float).eps
+    if not (isinstance(rtol, (int, float, np.floating)) and lo <= rtol < 1):
+        raise ValueError(f"rtol = {rtol!r}: must be a number in [{lo:.1e}, 1)")
+    if fd_step is not None:
+        positive_number(fd_step, "fd_step")
 
 
 def hopf_points_on_branch(system: System, p: Any, branch: EquilibriumBranch,
@@ -208,17 +243,25 @@ def hopf_points_on_branch(system: System, p: Any, branch: EquilibriumBranch,
     ``eigenvalues`` (K, n) along the branch may be passed when they are at hand
     (:func:`eigenvalues_along_branch`); they are tracked here.
     """
-    values = branch.parameter
+    _check_refinement(rtol, fd_step)
+    values = finite_grid(branch.parameter, "branch.parameter")
     raw = eigenvalues_along_branch(system, branch, p) if eigenvalues is None else eigenvalues
     ev = track_eigenvalues(raw)
+    if ev.shape[0] != values.size:
+        raise ValueError(f"eigenvalues has {ev.shape[0]} rows for {values.size} branch points")
+    scale = np.max(np.abs(ev), axis=1)
+    events = sorted((k, j, kind) for j in range(ev.shape[1])
+                    for kind, k in _crossings(ev[:, j], scale))
     found = []
-    for k in range(len(values) - 1):
-        for j in range(ev.shape[1]):
-            if _crosses(ev[k, j], ev[k + 1, j]):
-                found.append(refine_hopf(
-                    system, p, branch.name, (values[k], values[k + 1]), branch.state[k],
-                    eigenvalue_guess=(ev[k, j], ev[k + 1, j]), rtol=rtol, samples=3,
-                    lyapunov=lyapunov, fd_step=fd_step, **newton_kw))
+    for k, j, kind in events:
+        if kind == "between":
+            found.append(refine_hopf(
+                system, p, branch.name, (values[k], values[k + 1]), branch.state[k],
+                eigenvalue_guess=(ev[k, j], ev[k + 1, j]), rtol=rtol, samples=3,
+                lyapunov=lyapunov, fd_step=fd_step, **newton_kw))
+        else:
+            found.append(_hopf_on_grid(system, p, branch.name, values, branch.state, ev[:, j], k,
+                                       lyapunov, fd_step, newton_kw))
     return found
 
 
@@ -231,25 +274,30 @@ def refine_hopf(system: System, p: Any, name: str, bracket, x0, *,
     ``x0`` is a guess for the equilibrium at ``μ_a``.  The equilibrium is continued
     over ``samples`` equally spaced values of the bracket and the eigenvalues are
     tracked across them (:func:`track_eigenvalues`); the complex pair is the one
-    whose real part changes sign.  If several sign changes occur, pass
+    whose real part passes through zero (module docstring: a zero on a sample,
+    either end included, is taken there).  If several sign changes occur, pass
     ``eigenvalue_guess = (λ(μ_a), λ(μ_b))`` (upper members, ``Im λ > 0``) to choose
     the pair.  The root of ``Re λ(μ)`` is found by Brent's method to
-    ``|Δμ| ≤ rtol·max(|μ_a|, |μ_b|)``; ``d Re λ/dμ`` by a central difference;
-    ``l1`` by Kuznetsov's formula (see :func:`first_lyapunov_coefficient`) unless
+    ``|Δμ| ≤ rtol·max(|μ_a|, |μ_b|)``; ``d Re λ/dμ`` by a difference inside the
+    bracket; ``l1`` by Kuznetsov's formula (:mod:`dualspin.engine.lyapunov`) unless
     ``lyapunov=False`` (then ``l1`` is NaN and the criticality ``"degenerate"``).
 
     Raises :class:`ValueError` for a bracket without (or with several) crossings
-    and :class:`HopfError` when the equilibrium is lost inside the bracket.
+    and :class:`HopfError` when the equilibrium is lost inside the bracket or, with
+    ``lyapunov=True``, when the Hopf point is degenerate.
     """
-    a, b = (float(v) for v in bracket)
-    if not (np.isfinite(a) and np.isfinite(b) and a != b):
+    a, b = (finite_number(v, f"bracket[{i}] of {name!r}") for i, v in enumerate(bracket))
+    if a == b:
         raise ValueError(f"bracket = {bracket!r}: must be two distinct finite values of {name!r}")
-    # brentq is given rtol/10 and itself needs at least 4 eps.
-    if not 40 * np.finfo(float).eps <= rtol < 1:
-        raise ValueError(f"rtol = {rtol!r}: must be in [{40 * np.finfo(float).eps:.1e}, 1)")
-    if int(samples) < 2:
-        raise ValueError(f"samples = {samples!r}: must be an integer >= 2")
-    grid = np.linspace(a, b, int(samples))
+    _check_refinement(rtol, fd_step)
+    samples = whole_number(samples, "samples", 2)
+    finite_state(system, x0, "x0")
+    if eigenvalue_guess is not None:
+        guess = np.asarray(eigenvalue_guess, dtype=complex)
+        if guess.shape != (2,) or not np.all(np.isfinite(guess)):
+            raise ValueError(f"eigenvalue_guess = {eigenvalue_guess!r}: must be two finite "
+                             "complex numbers (λ at μ_a and at μ_b)")
+    grid = np.linspace(a, b, samples)
     try:
         branch = continue_equilibrium(system, p, name, grid, x0, **newton_kw)
     except (NewtonError, ContinuationError) as exc:
@@ -261,176 +309,106 @@ def refine_hopf(system: System, p: Any, name: str, bracket, x0, *,
         columns = range(ev.shape[1])
     else:
         columns = [int(np.argmin(np.abs(ev[0] - complex(eigenvalue_guess[0]))))]
-    crossings = [(j, k) for j in columns for k in range(grid.size - 1)
-                 if _crosses(ev[k, j], ev[k + 1, j])]
-    if not crossings and eigenvalue_guess is not None:
-        # The caller saw a sign change that sits, within rounding, on an end of the bracket.
-        j = columns[0]
-        for k, kk in ((0, 0), (grid.size - 1, grid.size - 2)):
-            if ev[k, j].imag > 0 and abs(ev[k, j].real) <= 1e-12 * abs(ev[k, j]):
-                crossings = [(j, kk)]
-                break
+    scale = np.max(np.abs(ev), axis=1)
+    crossings = [(j, kind, k) for j in columns for kind, k in _crossings(ev[:, j], scale)]
     if not crossings:
         raise ValueError(f"no complex pair changes the sign of its real part for {name} in "
                          f"[{a:g}, {b:g}]")
     if len(crossings) > 1:
         raise ValueError(f"{len(crossings)} sign changes of Re λ of complex pairs for {name} in "
                          f"[{a:g}, {b:g}]: narrow the bracket or pass eigenvalue_guess")
-    j, k = crossings[0]
+    j, kind, k = crossings[0]
+    if kind == "at":
+        return _hopf_on_grid(system, p, name, grid, branch.state, ev[:, j], k, lyapunov,
+                             fd_step, newton_kw)
+    lo, hi = min(a, b), max(a, b)
     a, b = float(grid[k]), float(grid[k + 1])
-    xa, xb = branch.state[k], branch.state[k + 1]
-    la, lb = complex(ev[k, j]), complex(ev[k + 1, j])
+    solve_at = _equilibrium_solver(system, p, name, (a, branch.state[k], complex(ev[k, j])),
+                                   (b, branch.state[k + 1], complex(ev[k + 1, j])), newton_kw)
+    scale_mu = max(abs(a), abs(b))
+    mu_h = brentq(lambda m: solve_at(m)[1].real, a, b, xtol=0.1 * rtol * scale_mu,
+                  rtol=0.1 * rtol, maxiter=200)
+    h = max(1e-4 * abs(b - a), 1e-9 * max(1.0, abs(mu_h)))
+    return _hopf_point(system, p, name, mu_h, solve_at, h, lo, hi, lyapunov, fd_step)
 
-    def eig_at(mu, x):
-        return np.linalg.eigvals(system.jacobian(x, system.with_parameter(p, name, mu)))
 
+def _hopf_on_grid(system: System, p: Any, name: str, values: np.ndarray, states: np.ndarray,
+                  column: np.ndarray, k: int, lyapunov: bool, fd_step: float | None,
+                  newton_kw: dict) -> HopfPoint:
+    """The Hopf point at grid value ``values[k]``, where ``Re λ`` is zero within rounding."""
+    mu_h = float(values[k])
+    anchor = (mu_h, np.asarray(states[k], float), complex(column[k]))
+    solve_at = _equilibrium_solver(system, p, name, anchor, anchor, newton_kw)
+    spacing = np.abs(np.diff(values))[max(k - 1, 0):k + 1]
+    h = max(1e-4 * float(np.min(spacing)), 1e-9 * max(1.0, abs(mu_h)))
+    return _hopf_point(system, p, name, mu_h, solve_at, h, float(np.min(values)),
+                       float(np.max(values)), lyapunov, fd_step)
+
+
+def _equilibrium_solver(system: System, p: Any, name: str, end_a, end_b, newton_kw: dict):
+    """``μ ↦ (x*(μ), λ(μ))`` near the ends ``(μ, x, λ)`` of a sub-bracket (equal for one point).
+
+    Newton starts from the linear interpolation of the ends' equilibria; the pair
+    followed is the upper eigenvalue nearest the chord between the ends' eigenvalues.
+    """
+    a, xa, la = end_a
+    b, xb, lb = end_b
     cache: dict[float, tuple[np.ndarray, complex]] = {a: (xa, la), b: (xb, lb)}
 
     def solve_at(mu: float) -> tuple[np.ndarray, complex]:
         if mu not in cache:
-            w = (mu - a) / (b - a)
+            w = (mu - a) / (b - a) if b != a else 0.0
             try:
                 x, _ = newton_equilibrium(system, system.with_parameter(p, name, mu),
                                           (1 - w) * xa + w * xb, **newton_kw)
             except NewtonError as exc:
                 raise HopfError(f"equilibrium lost at {name} = {mu:.12g}: {exc}") from exc
-            ev_mu = eig_at(mu, x)
+            ev_mu = np.linalg.eigvals(system.jacobian(x, system.with_parameter(p, name, mu)))
             upper = ev_mu[ev_mu.imag > 0]
             if upper.size == 0:
                 raise HopfError(f"the complex pair became real at {name} = {mu:.12g}")
-            # The pair followed is the one nearest the chord between the sub-bracket's ends.
             ref = (1 - w) * la + w * lb
             cache[mu] = (x, complex(upper[np.argmin(np.abs(upper - ref))]))
         return cache[mu]
 
-    if la.real * lb.real > 0:  # a root on an end, within rounding
-        mu_h = a if abs(la.real) <= abs(lb.real) else b
-    else:
-        scale = max(abs(a), abs(b))
-        mu_h = brentq(lambda m: solve_at(m)[1].real, a, b, xtol=0.1 * rtol * scale,
-                      rtol=0.1 * rtol, maxiter=200)
+    return solve_at
+
+
+def _crossing_speed(solve_at, mu: float, h: float, lo: float, hi: float) -> float:
+    """``d Re λ/dμ`` at ``mu``: a central difference, or a one-sided one (second order)
+    that stays inside ``[lo, hi]``."""
+    def re(m):
+        return solve_at(m)[1].real
+
+    if mu - h < lo and mu + 2 * h <= hi:
+        return (-3.0 * re(mu) + 4.0 * re(mu + h) - re(mu + 2 * h)) / (2 * h)
+    if mu + h > hi and mu - 2 * h >= lo:
+        return (3.0 * re(mu) - 4.0 * re(mu - h) + re(mu - 2 * h)) / (2 * h)
+    return (re(mu + h) - re(mu - h)) / (2 * h)
+
+
+def _hopf_point(system: System, p: Any, name: str, mu_h: float, solve_at, h: float, lo: float,
+                hi: float, lyapunov: bool, fd_step: float | None) -> HopfPoint:
+    """The :class:`HopfPoint` at ``mu_h``: crossing speed, and ``l1`` if asked."""
     x_h, lam_h = solve_at(mu_h)
-    h = max(1e-4 * abs(b - a), 1e-9 * max(1.0, abs(mu_h)))
-    speed = (solve_at(mu_h + h)[1].real - solve_at(mu_h - h)[1].real) / (2 * h)
+    speed = _crossing_speed(solve_at, mu_h, h, lo, hi)
     p_h = system.with_parameter(p, name, mu_h)
     if lyapunov:
-        l1, err, omega, q, padj = _lyapunov(system, p_h, x_h, lam_h, fd_step)
+        try:
+            res = lyapunov_coefficient(system, p_h, np.asarray(x_h, float), lam_h, fd_step)
+        except HopfError as exc:
+            raise HopfError(f"Hopf point at {name} = {mu_h:.12g}: {exc}") from exc
+        l1, err, omega, q, padj = res
     else:
-        q, padj = _eigenvectors(system.jacobian(x_h, p_h), lam_h)
+        q, padj = hopf_eigenvectors(np.asarray(system.jacobian(x_h, p_h), float), lam_h)
         l1, err, omega = float("nan"), float("nan"), lam_h.imag
     return HopfPoint(parameter=name, value=float(mu_h), state=np.asarray(x_h, float),
                      omega=float(omega), crossing_speed=float(speed), l1=float(l1),
-                     l1_error=float(err), criticality=_criticality(l1, err),
+                     l1_error=float(err), criticality=_criticality(l1),
                      eigenvector=q, adjoint=padj)
 
 
-def _criticality(l1: float, err: float) -> str:
-    if not np.isfinite(l1) or abs(l1) <= 10.0 * err:
+def _criticality(l1: float) -> str:
+    if not np.isfinite(l1):
         return "degenerate"
     return "supercritical" if l1 < 0 else "subcritical"
-
-
-def _eigenvectors(A: np.ndarray, lam: complex) -> tuple[np.ndarray, np.ndarray]:
-    """Eigenvector ``q`` and adjoint ``p`` of ``A`` for the eigenvalue ``λ``.
-
-    ``A q = λ q``, ``⟨q, q⟩ = 1``, ``Re q ⊥ Im q`` with ``Re q`` the major axis;
-    ``Aᵀ p = λ̄ p``, ``⟨p, q⟩ = 1``.
-    """
-    vals, vecs = np.linalg.eig(A)
-    q = vecs[:, np.argmin(np.abs(vals - lam))]
-    q = q / np.linalg.norm(q)
-    # Rotate the phase so that Re q is the major axis: maximise ‖Re(e^{iθ} q)‖.
-    a, b = q.real, q.imag
-    theta = 0.5 * math.atan2(-2.0 * float(a @ b), float(a @ a - b @ b))
-    q = q * np.exp(1j * theta)
-    vals_t, vecs_t = np.linalg.eig(A.T)
-    padj = vecs_t[:, np.argmin(np.abs(vals_t - np.conj(lam)))]
-    padj = padj / np.conj(np.vdot(padj, q))
-    return q, padj
-
-
-def first_lyapunov_coefficient(system: System, p: Any, x_eq, *, eigenvalue: complex | None = None,
-                               fd_step: float | None = None) -> tuple[float, float, np.ndarray]:
-    """First Lyapunov coefficient at a Hopf equilibrium ``x_eq``: ``(l1, ω, q)``.
-
-    Kuznetsov's n-dimensional formula (module docstring) with ``⟨q, q⟩ = 1``,
-    ``⟨p, q⟩ = 1``; ``l1 < 0`` supercritical, ``l1 > 0`` subcritical.  The critical
-    eigenvalue is ``eigenvalue`` if given, else the one with ``Im λ > 0`` nearest
-    the imaginary axis; ``ω = Im λ``.  ``fd_step`` is the finite-difference step of
-    the second differences of the Jacobian along the unit vectors built from ``q``
-    (the first differences use a tenth of it); by default the step is chosen on a
-    ladder from ``1e-2`` to ``1e-5`` times ``max(1, ‖x_eq‖∞)`` where neighbouring
-    steps agree best.  Pass a smaller one if the nonlinearity of ``f`` acts on a
-    state scale much smaller than that.
-    """
-    x = np.asarray(x_eq, dtype=float)
-    if x.shape != (system.dimension,) or not np.all(np.isfinite(x)):
-        raise ValueError(f"x_eq = {x.tolist()}: must be {system.dimension} finite numbers")
-    if eigenvalue is None:
-        ev = np.linalg.eigvals(system.jacobian(x, p))
-        upper = ev[ev.imag > 0]
-        if upper.size == 0:
-            raise ValueError("the Jacobian at x_eq has no complex pair: not a Hopf point")
-        eigenvalue = upper[np.argmin(np.abs(upper.real))]
-    l1, _, omega, q, _ = _lyapunov(system, p, x, complex(eigenvalue), fd_step)
-    return l1, omega, q
-
-
-def _lyapunov(system: System, p: Any, x: np.ndarray, lam: complex,
-              fd_step: float | None) -> tuple[float, float, float, np.ndarray, np.ndarray]:
-    """``(l1, l1_error, ω, q, p)``; ``l1`` at ``fd_step`` or on the step ladder.
-
-    With ``fd_step`` given the error is estimated from a second evaluation at four
-    times the step; otherwise from the best-agreeing neighbours on the ladder.
-    """
-    omega = float(lam.imag)
-    if not omega > 0:
-        raise ValueError(f"eigenvalue {lam!r}: must have a positive imaginary part (ω > 0)")
-    A = np.asarray(system.jacobian(x, p), dtype=float)
-    q, padj = _eigenvectors(A, lam)
-    if fd_step is not None:
-        h = float(fd_step)
-        if not (np.isfinite(h) and h > 0):
-            raise ValueError(f"fd_step = {fd_step!r}: must be a finite number > 0")
-        l1 = _l1_at(system, p, x, A, q, padj, omega, h)
-        return l1, abs(l1 - _l1_at(system, p, x, A, q, padj, omega, 4.0 * h)), omega, q, padj
-    s = max(1.0, float(np.max(np.abs(x))))
-    with np.errstate(all="ignore"):
-        vals = np.array([_l1_at(system, p, x, A, q, padj, omega, h * s) for h in _LADDER])
-    diff = np.abs(np.diff(vals))
-    if not np.any(np.isfinite(diff)):
-        raise HopfError("the finite differences of the Jacobian are not finite at any step")
-    k = int(np.nanargmin(diff))
-    return float(vals[k + 1]), float(diff[k]), omega, q, padj
-
-
-def _l1_at(system: System, p: Any, x: np.ndarray, A: np.ndarray, q: np.ndarray,
-           padj: np.ndarray, omega: float, h2: float) -> float:
-    """Kuznetsov's formula with B, C from Jacobian differences of steps h2/10 and h2."""
-    n = system.dimension
-    h1 = 0.1 * h2
-
-    def jac(y):
-        return np.asarray(system.jacobian(y, p), dtype=float)
-
-    def d1(u):  # ∂_s J(x + s u) = B(u, ·)
-        return (jac(x + h1 * u) - jac(x - h1 * u)) / (2.0 * h1)
-
-    def d2(u):  # ∂²_s J(x + s u) = C(u, u, ·)
-        return (jac(x + h2 * u) - 2.0 * A + jac(x - h2 * u)) / (h2 * h2)
-
-    qr, qi = q.real, q.imag
-    Br, Bi = d1(qr), d1(qi)
-    B_q = Br + 1j * Bi             # B(q, ·)
-    B_qbar = Br - 1j * Bi          # B(q̄, ·)
-    # C(q, q, ·) = C(qr,qr,·) − C(qi,qi,·) + 2i C(qr,qi,·); the mixed term by polarisation.
-    C_qq = d2(qr) - d2(qi) + 0.5j * (d2(qr + qi) - d2(qr - qi))
-    try:
-        r11 = np.linalg.solve(A.astype(complex), B_q @ np.conj(q))
-        r20 = np.linalg.solve(2j * omega * np.eye(n) - A, B_q @ q)
-    except np.linalg.LinAlgError as exc:
-        raise HopfError("A or 2iωI − A is singular at the Hopf point (a zero eigenvalue or "
-                        "a 1:2 resonance): l1 is undefined") from exc
-    val = (np.vdot(padj, C_qq @ np.conj(q)) - 2.0 * np.vdot(padj, B_q @ r11)
-           + np.vdot(padj, B_qbar @ r20))
-    return float(val.real / (2.0 * omega))
