@@ -10,9 +10,8 @@ import pytest
 from dualspin.engine import (ShootingError, continue_cycles_from_hopf, detect_hopf, monodromy,
                              refine_hopf, shoot_periodic_orbit)
 from dualspin.model.classic import lorenz_hopf_r
+from isolated import outcomes
 from systems import BAUTIN, BRUSSELATOR, LORENZ
-
-
 
 
 def _brusselator_divergence(x, p):
@@ -129,3 +128,54 @@ def test_lorenz_unstable_cycles_towards_the_homoclinic_orbit():
     assert br.folds == [] and br.stability_changes == []
     # The smallest cycle matches the normal form to leading order (checks the size of l1).
     np.testing.assert_allclose(br.amplitude[0], h.predicted_amplitude(br.parameter[0]), rtol=0.05)
+
+
+def test_non_finite_parameters_and_arguments_get_messages_that_name_them():
+    """A NaN parameter was reported as 'x_guess is an equilibrium' by the shooting and made
+    the monodromy integration run on without end; NaN limits of the cycle continuation were
+    ignored.  Run in a subprocess with a time limit."""
+    res = outcomes("""
+        import math
+        import numpy as np
+        from dualspin.engine import (continue_cycles_from_hopf, floquet_multipliers, monodromy,
+                                     refine_hopf, sample_orbit, shoot_periodic_orbit)
+        from systems import BRUSSELATOR
+        nan = math.nan
+        bad = {"a": 1.0, "b": nan}
+        good = {"a": 1.0, "b": 2.0}
+        h = refine_hopf(BRUSSELATOR, {"a": 1.0, "b": 1.5}, "b", (1.5, 2.5), [1.0, 1.5])
+
+        def cycles(**kw):
+            return continue_cycles_from_hopf(BRUSSELATOR, good, h, steps=3, **kw)
+
+        CASES = {
+            "shoot p": lambda: shoot_periodic_orbit(BRUSSELATOR, bad, [1.1, 2.0], 6.0),
+            "shoot x": lambda: shoot_periodic_orbit(BRUSSELATOR, good, [1.1, nan], 6.0),
+            "shoot tol": lambda: shoot_periodic_orbit(BRUSSELATOR, good, [1.1, 2.0], 6.0, tol=nan),
+            "monodromy p": lambda: monodromy(BRUSSELATOR, bad, [1.1, 2.0], 6.0),
+            "monodromy T": lambda: monodromy(BRUSSELATOR, good, [1.1, 2.0], math.inf),
+            "sample p": lambda: sample_orbit(BRUSSELATOR, bad, [1.1, 2.0], 6.0),
+            "floquet": lambda: floquet_multipliers(np.array([[1.0, nan], [0.0, 1.0]])),
+            "bounds": lambda: cycles(parameter_bounds=(nan, 3.0)),
+            "max_period": lambda: cycles(max_period=nan),
+            "max_amplitude": lambda: cycles(max_amplitude=nan),
+            "min_step": lambda: cycles(min_step=nan),
+            "tol": lambda: cycles(tol=nan),
+            "max_turn_deg": lambda: cycles(max_turn_deg=nan),
+            "trivial_tol": lambda: cycles(trivial_tol=nan),
+            "cycles p": lambda: continue_cycles_from_hopf(BRUSSELATOR, {"a": nan, "b": 2.0}, h,
+                                                          steps=3),
+        }
+    """)
+    expected = {"shoot p": "parameter 'b' = nan", "shoot x": "component 1 (y) is nan",
+                "shoot tol": "tol = nan", "monodromy p": "parameter 'b' = nan",
+                "monodromy T": "T = inf", "sample p": "parameter 'b' = nan",
+                "floquet": "non-finite entries", "bounds": "parameter_bounds = (nan, 3.0)",
+                "max_period": "max_period = nan", "max_amplitude": "max_amplitude = nan",
+                "min_step": "min_step = nan", "tol": "tol = nan",
+                "max_turn_deg": "max_turn_deg = nan", "trivial_tol": "trivial_tol = nan",
+                "cycles p": "parameter 'a' = nan"}
+    for label, text in expected.items():
+        kind, message = res[label]
+        assert kind == "ValueError" and text in message, (label, kind, message)
+        assert "is an equilibrium" not in message

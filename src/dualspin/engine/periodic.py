@@ -40,6 +40,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
+from .checks import (finite_number, finite_state, positive_number, require_finite_rhs,
+                     whole_number)
 from .hopf import HopfPoint
 from .system import System
 
@@ -69,18 +71,11 @@ class _Flow(NamedTuple):
 
 
 def _check_state(system: System, x, what: str) -> np.ndarray:
-    x = np.asarray(x, dtype=float)
-    if x.shape != (system.dimension,) or not np.all(np.isfinite(x)):
-        raise ValueError(f"{what} = {np.asarray(x).tolist()}: must be {system.dimension} "
-                         "finite numbers")
-    return x
+    return finite_state(system, x, what)
 
 
 def _check_period(T) -> float:
-    T = float(T)
-    if not (np.isfinite(T) and T > 0):
-        raise ValueError(f"T = {T!r}: must be a finite number > 0 (time units of the system)")
-    return T
+    return positive_number(T, "T", unit=" (time units of the system)")
 
 
 def _flow(system: System, p: Any, x0: np.ndarray, T: float, *, variational: bool = True,
@@ -121,7 +116,9 @@ def _flow(system: System, p: Any, x0: np.ndarray, T: float, *, variational: bool
 def monodromy(system: System, p: Any, x0, T: float) -> tuple[np.ndarray, np.ndarray]:
     """``(φ_T(x0), M)``: the state after time ``T`` and the monodromy ``M = ∂φ_T/∂x0`` (n, n)."""
     x0 = _check_state(system, x0, "x0")
-    fl = _flow(system, p, x0, _check_period(T))
+    T = _check_period(T)
+    require_finite_rhs(system, p, x0, "x0")
+    fl = _flow(system, p, x0, T)
     return fl.xT, fl.M
 
 
@@ -150,7 +147,12 @@ def _floquet(M: np.ndarray, f0: np.ndarray | None) -> tuple[np.ndarray, int]:
 def floquet_multipliers(M, flow_direction=None) -> np.ndarray:
     """Eigenvalues of the monodromy ``M``, by decreasing modulus (shape ``(n,)`` complex)."""
     M = np.asarray(M, dtype=float)
+    if M.ndim != 2 or M.shape[0] != M.shape[1] or not np.all(np.isfinite(M)):
+        raise ValueError(f"M must be a square matrix of finite numbers, got shape {M.shape}"
+                         + ("" if np.all(np.isfinite(M)) else " with non-finite entries"))
     f0 = None if flow_direction is None else np.asarray(flow_direction, dtype=float)
+    if f0 is not None and (f0.shape != (M.shape[0],) or not np.all(np.isfinite(f0))):
+        raise ValueError(f"flow_direction = {f0.tolist()}: must be {M.shape[0]} finite numbers")
     return _floquet(M, f0)[0]
 
 
@@ -179,10 +181,11 @@ def sample_orbit(system: System, p: Any, x0, T: float,
                  num: int = 200) -> tuple[np.ndarray, np.ndarray]:
     """Times ``(num + 1,)`` over ``[0, T]`` and states ``(num + 1, n)`` of the orbit from ``x0``."""
     x0 = _check_state(system, x0, "x0")
-    if int(num) < 2:
-        raise ValueError(f"num = {num!r}: must be an integer >= 2")
-    fl = _flow(system, p, x0, _check_period(T), variational=False, dense=True)
-    return _sample(fl.sol, float(T), system.dimension, int(num))
+    num = whole_number(num, "num", 2)
+    T = _check_period(T)
+    require_finite_rhs(system, p, x0, "x0")
+    fl = _flow(system, p, x0, T, variational=False, dense=True)
+    return _sample(fl.sol, T, system.dimension, num)
 
 
 @dataclass(frozen=True)
@@ -252,23 +255,24 @@ def shoot_periodic_orbit(system: System, p: Any, x_guess, T_guess: float, *, tol
     ``parameter`` is only recorded in the result.  Raises :class:`ShootingError`
     when Newton does not converge in ``max_iter`` iterations, the bordered matrix
     is singular, the integration fails, or the iterate collapses onto an
-    equilibrium (amplitude below ``1e3·tol`` of the state scale).
+    equilibrium (amplitude below ``1e3·tol`` of the state scale).  Raises
+    :class:`ValueError`, naming the argument, for a guess that is not finite, a
+    non-finite parameter of ``p`` (or a right-hand side that is not finite at the
+    guess), a guess on an equilibrium and a bad ``T_guess``, ``tol`` or ``max_iter``.
     """
     xg = _check_state(system, x_guess, "x_guess")
     T = _check_period(T_guess)
-    if not (np.isfinite(tol) and tol > 0):
-        raise ValueError(f"tol = {tol!r}: must be a finite number > 0")
-    if int(max_iter) < 1:
-        raise ValueError(f"max_iter = {max_iter!r}: must be an integer >= 1")
+    positive_number(tol, "tol")
+    max_iter = whole_number(max_iter, "max_iter", 1)
     n = system.dimension
-    f_ref = np.asarray(system.rhs(xg, p), float)
+    f_ref = require_finite_rhs(system, p, xg, "x_guess")
     fn = np.linalg.norm(f_ref)
     if not fn > 0:
         raise ValueError("x_guess is an equilibrium (f(x_guess) = 0): the phase condition "
                          "needs a point where the flow moves")
     f_ref = f_ref / fn
     x = xg.copy()
-    for _ in range(int(max_iter)):
+    for _ in range(max_iter):
         fl = _flow(system, p, x, T)
         fT = system.rhs(fl.xT, p)
         R = np.concatenate([fl.xT - x, [f_ref @ (x - xg)]])
@@ -418,29 +422,43 @@ def continue_cycles_from_hopf(system: System, p: Any, hopf: HopfPoint, *, steps:
     """
     n = system.dimension
     name = hopf.parameter
-    lo, hi = (float(b) for b in parameter_bounds)
-    if not lo < hi:
-        raise ValueError(f"parameter_bounds = {parameter_bounds!r}: need lo < hi")
-    if not (np.isfinite(step_size) and step_size > 0):
-        raise ValueError(f"step_size = {step_size!r}: must be a finite number > 0")
-    if int(steps) < 1:
-        raise ValueError(f"steps = {steps!r}: must be an integer >= 1")
-    x_h, mu_h, T_h = np.asarray(hopf.state, float), float(hopf.value), hopf.period
-    s_x = float(state_scale) if state_scale is not None else max(1.0, float(np.max(np.abs(x_h))))
+    lo, hi = _parameter_bounds(parameter_bounds)
+    step_size = positive_number(step_size, "step_size")
+    steps = whole_number(steps, "steps", 1)
+    mu_h = finite_number(hopf.value, "hopf.value")
+    x_h = finite_state(system, hopf.state, "hopf.state")
+    T_h = positive_number(hopf.period, "hopf.period")
+    q = np.asarray(hopf.eigenvector, dtype=complex)
+    if q.shape != (n,) or not np.all(np.isfinite(q)):
+        raise ValueError(f"hopf.eigenvector = {q.tolist()}: must be {n} finite complex numbers")
+    require_finite_rhs(system, system.with_parameter(p, name, mu_h), x_h, "hopf.state")
+    s_x = (positive_number(state_scale, "state_scale") if state_scale is not None
+           else max(1.0, float(np.max(np.abs(x_h)))))
     if parameter_scale is not None:
-        s_mu = float(parameter_scale)
+        s_mu = positive_number(parameter_scale, "parameter_scale")
     else:
         s_mu = hi - lo if np.isfinite(hi - lo) else max(1.0, abs(mu_h))
-    if not (s_x > 0 and s_mu > 0):
-        raise ValueError("state_scale and parameter_scale must be > 0")
-    amp0 = float(amplitude0) if amplitude0 is not None else step_size * s_x
-    if not (np.isfinite(amp0) and amp0 > 0):
-        raise ValueError(f"amplitude0 = {amplitude0!r}: must be a finite number > 0")
-    max_period = 50.0 * T_h if max_period is None else float(max_period)
-    max_amp = (None if max_amplitude is None
-               else np.broadcast_to(np.asarray(max_amplitude, float), (n,)))
-    h_max = 4.0 * step_size if max_step is None else float(max_step)
-    h_min = 1e-4 * step_size if min_step is None else float(min_step)
+    amp0 = (positive_number(amplitude0, "amplitude0") if amplitude0 is not None
+            else step_size * s_x)
+    max_period = (50.0 * T_h if max_period is None
+                  else _positive_or_inf(max_period, "max_period"))
+    if max_amplitude is None:
+        max_amp = None
+    else:
+        max_amp = np.broadcast_to(np.asarray(max_amplitude, float), (n,))
+        if not np.all(max_amp > 0):  # NaN fails too; +inf (no limit) is allowed
+            raise ValueError(f"max_amplitude = {max_amplitude!r}: must be numbers > 0 "
+                             "(inf for no limit), one or one per state component")
+    h_max = 4.0 * step_size if max_step is None else positive_number(max_step, "max_step")
+    h_min = 1e-4 * step_size if min_step is None else positive_number(min_step, "min_step")
+    if not h_min <= h_max:
+        raise ValueError(f"min_step = {h_min!r} exceeds max_step = {h_max!r}")
+    tol = positive_number(tol, "tol")
+    max_newton = whole_number(max_newton, "max_newton", 1)
+    max_turn_deg = finite_number(max_turn_deg, "max_turn_deg")
+    if not 0 < max_turn_deg < 180:
+        raise ValueError(f"max_turn_deg = {max_turn_deg!r}: must be in (0, 180) degrees")
+    trivial_tol = positive_number(trivial_tol, "trivial_tol")
     cos_turn = math.cos(math.radians(max_turn_deg))
     scale = np.concatenate([np.full(n, s_x), [T_h, s_mu]])
     dmu = 1e-6 * s_mu  # step of the central difference ∂f/∂μ
@@ -500,7 +518,6 @@ def continue_cycles_from_hopf(system: System, p: Any, hopf: HopfPoint, *, steps:
         return _orbit(system, pm, u[:n], u[i_T], fl.M, fl.sol, fl.xT, u[i_mu])
 
     # --- first cycle: fixed projection on Re q, parameter predicted by the normal form.
-    q = np.asarray(hopf.eigenvector)
     rho = amp0 / 2.0
     mu_guesses = [mu_h]
     if hopf.criticality != "degenerate" and hopf.crossing_speed != 0 and np.isfinite(hopf.l1):
@@ -644,6 +661,25 @@ def continue_cycles_from_hopf(system: System, p: Any, hopf: HopfPoint, *, steps:
         arclength=np.array(arclength),
         folds=folds, stability_changes=changes, stop_reason=reason, stop_message=message,
         hopf=hopf, system=system, params=p)
+
+
+def _parameter_bounds(bounds) -> tuple[float, float]:
+    """``(lo, hi)`` with ``lo < hi``; either may be infinite, neither NaN."""
+    try:
+        lo, hi = (float(b) for b in bounds)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"parameter_bounds = {bounds!r}: must be two numbers (lo, hi)") from exc
+    if math.isnan(lo) or math.isnan(hi) or not lo < hi:
+        raise ValueError(f"parameter_bounds = {bounds!r}: must be two numbers lo < hi "
+                         "(±inf for no bound)")
+    return lo, hi
+
+
+def _positive_or_inf(value, what: str) -> float:
+    v = float(value)
+    if not v > 0:  # NaN fails too
+        raise ValueError(f"{what} = {value!r}: must be a number > 0 (inf for no limit)")
+    return v
 
 
 def _stability_change(a: PeriodicOrbit, b: PeriodicOrbit) -> tuple[float, str]:
