@@ -11,10 +11,11 @@ from .equilibria import ContinuationError, NewtonError, continue_equilibrium, ne
 from .hopf import (HopfError, HopfPoint, detect_hopf, eigenvalues_along_branch,
                    first_lyapunov_coefficient, hopf_points_on_branch, refine_hopf,
                    track_eigenvalues)
+from .lyapunov import LyapunovCoefficient, lyapunov_coefficient
 from .periodic import (CycleBranch, CycleFold, PeriodicOrbit, ShootingError,
                        continue_cycles_from_hopf, floquet_multipliers, monodromy, sample_orbit,
                        shoot_periodic_orbit)
-from .sequences import (DIVERGED, OSCILLATING, SETTLED, ProjectionSequence, Transition,
+from .sequences import (DIVERGED, FAILED, OSCILLATING, SETTLED, ProjectionSequence, Transition,
                         projection_sequence)
 from .thresholds import (ThresholdBracket, ThresholdLadder, converged_critical_values,
                          critical_values)
@@ -31,12 +32,12 @@ __all__ = [
     "STATUS_OK", "STATUS_DIVERGED", "STATUS_FAILED",
     # Hopf points, periodic orbits
     "HopfPoint", "HopfError", "detect_hopf", "hopf_points_on_branch", "refine_hopf",
-    "first_lyapunov_coefficient",
+    "first_lyapunov_coefficient", "lyapunov_coefficient", "LyapunovCoefficient",
     "eigenvalues_along_branch", "track_eigenvalues", "PeriodicOrbit", "CycleBranch", "CycleFold",
     "ShootingError", "monodromy", "floquet_multipliers", "shoot_periodic_orbit", "sample_orbit",
     "continue_cycles_from_hopf",
     # projection sequences and thresholds
     "projection_sequence", "ProjectionSequence", "Transition", "SETTLED", "OSCILLATING",
-    "DIVERGED", "critical_values", "converged_critical_values", "ThresholdBracket",
+    "DIVERGED", "FAILED", "critical_values", "converged_critical_values", "ThresholdBracket",
     "ThresholdLadder",
 ]
