@@ -68,6 +68,12 @@ is never stale.  Hence the rule for the kernels of a system: plain ``@njit``,
 no ``cache=True`` of their own (the module docstring of
 :mod:`dualspin.engine._dop853` says why).  Closures are never cached on disk.
 
+The logger ``dualspin.engine.batch`` says at INFO, before a driver is compiled,
+that it will be and about how long it takes (known beforehand from Numba's cache
+index), and afterwards the time the compile or the load from the cache took; at
+DEBUG it reports each compiled call's trajectories for a progress display.  The
+engine prints nothing itself.
+
 References
 ----------
 E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I:
@@ -78,7 +84,10 @@ step), §II.5 (the Dormand–Prince 8(5,3) pair), §II.6 (dense output) and §II
 
 from __future__ import annotations
 
+import logging
+import os
 import threading
+import time
 from dataclasses import dataclass
 from numbers import Integral, Real
 from typing import Any, Callable
@@ -86,6 +95,7 @@ from typing import Any, Callable
 import numba
 import numpy as np
 from numba.core.dispatcher import Dispatcher
+from numba.core.typing.typeof import Purpose, typeof
 
 from . import _dop853
 from ._dop853 import STATUS_DIVERGED, STATUS_FAILED, STATUS_OK
@@ -219,15 +229,94 @@ class BatchSolution:
 # serialises the parallel launches: Numba's default threading layer does not
 # support launches from several Python threads at once.
 _DRIVERS: dict[tuple, Any] = {}
+_WATCHED: dict[tuple, "_WatchedDriver"] = {}
 _LOCK = threading.RLock()
+
+#: What the integrator tells: at INFO, before and after a driver is compiled or loaded
+#: from the on-disk cache (what a person waiting should see; the record attribute
+#: ``kernels`` is "compiling", "compiled" or "loaded"); at DEBUG, after each compiled
+#: call, with the record attributes ``trajectories`` and ``trajectory_seconds``
+#: (trajectories × ``t_end`` [s]) for a progress display.
+log = logging.getLogger(__name__)
+
+#: Wall time [s] announced for compiling one driver.  Measured on a 2-core machine:
+#: 6–7 s for the rocket with or without a Poincaré section when the machine is idle,
+#: two to three times that while other jobs share the cores.
+COMPILE_SECONDS = 15.0
+
+
+def _cached_on_disk(dispatcher, signature) -> bool | None:
+    """Whether Numba's on-disk cache holds a current entry of ``dispatcher`` for ``signature``.
+
+    Numba's own test, made before loading: the index file of the function's qualified
+    name exists, was written by this Numba version for the current source stamp, and
+    names a data file for this signature, target and bytecode, which exists.  None
+    when it cannot tell (a Numba whose cache is laid out otherwise).
+    """
+    try:
+        cache = dispatcher._cache
+        key = cache._index_key(signature, dispatcher.targetctx.codegen())
+        name = cache._cache_file._load_index().get(key)
+        return name is not None and os.path.isfile(os.path.join(cache._cache_file._cache_path,
+                                                                name))
+    except Exception:                       # noqa: BLE001 - a private API: unknown is fine
+        return None
+
+
+class _WatchedDriver:
+    """A compiled driver that says when it compiles and how many trajectories it has run."""
+
+    def __init__(self, dispatcher, label: str, disk_cached: bool):
+        self.dispatcher = dispatcher
+        self.label = label
+        self.disk_cached = disk_cached
+
+    def __call__(self, *args):
+        signature = tuple(typeof(a, Purpose.argument) for a in args)
+        if signature not in self.dispatcher.overloads:
+            self._compile(signature)
+        self.dispatcher(*args)
+        if log.isEnabledFor(logging.DEBUG):
+            rows, t_end = args[0].shape[0], float(args[3])
+            log.debug("integrated %d trajectories over %g s", rows, t_end,
+                      extra={"trajectories": rows, "trajectory_seconds": rows * t_end})
+
+    def _compile(self, signature) -> None:
+        cached = _cached_on_disk(self.dispatcher, signature) if self.disk_cached else False
+        if cached is False:
+            where = ("once per machine" if self.disk_cached
+                     else "in every process (its functions cannot be cached on disk)")
+            log.info("compiling integration kernels for %s, %s, about %.0f s", self.label,
+                     where, COMPILE_SECONDS, extra={"kernels": "compiling"})
+        start = time.perf_counter()
+        self.dispatcher.compile(signature)
+        seconds = time.perf_counter() - start
+        if self.dispatcher.stats.cache_hits.get(signature, 0):
+            log.info("loaded integration kernels for %s from the cache (%.1f s)", self.label,
+                     seconds, extra={"kernels": "loaded"})
+        else:
+            log.info("compiled integration kernels for %s in %.1f s", self.label, seconds,
+                     extra={"kernels": "compiled"})
+
+
+def _driver_label(system: CompiledSystem, section) -> str:
+    """The system's name in the messages: its right-hand side and the events watched."""
+    label = getattr(system.rhs, "__name__", "rhs")
+    events = [f"divergence {getattr(system.divergence, '__name__', '')}".rstrip()
+              if system.divergence is not None else "",
+              f"section {getattr(section, '__name__', '')}".rstrip() if section is not None else ""]
+    events = [e for e in events if e]
+    return f"{label} ({', '.join(events)})" if events else label
 
 
 def _driver_for(system: CompiledSystem, section):
     key = (system.rhs, system.divergence, section)
     with _LOCK:
         if key not in _DRIVERS:
-            _DRIVERS[key] = _dop853.build_driver(system.rhs, system.divergence, section)[0]
-        return _DRIVERS[key]
+            driver, disk_cached = _dop853.build_driver(system.rhs, system.divergence, section)
+            _DRIVERS[key] = driver
+            _WATCHED[key] = _WatchedDriver(driver, _driver_label(system, section), disk_cached)
+        return _WATCHED[key]
 
 
 def integrate_batch(system: CompiledSystem, params, x0, t_end: float, *,
