@@ -8,10 +8,20 @@
     dualspin figure fig3|fig4 --out reports/figures/fig3 FILE.nc ...
     dualspin figure table3 --out reports/table3 results/reproduction.csv
 
-Progress goes to standard error with timestamps.  A mistake in the input, the
-configuration or the arguments is one paragraph on standard error that names the file
-(or the key or the argument), the value and what is wrong, never a traceback, and no
-output file is left behind, whole or partial.
+Every command that makes something ends with one line on standard output: what it
+made, its key result (a study's first claim) and its wall time.  With ``--log FILE``
+(what the rules use) the details (the study's progress, timestamps) go to that file and
+standard error carries only what a person waiting must see: that the integration
+kernels are being compiled (once per machine) and how long it took, warnings and
+errors (:mod:`dualspin.console`).  Without it the details go to standard error,
+among them that the kernels were loaded from the cache.  A study run by hand in a
+terminal shows a progress bar with the time left instead (``--progress`` forces it,
+``--no-progress`` turns it off; never with ``--log`` unless asked for).
+
+A mistake in the input, the configuration or the arguments is one paragraph on
+standard error that names the file (or the key or the argument), the value and what is
+wrong, never a traceback, and no output file is left behind, whole or partial; with a
+log file the paragraph ends with ``see FILE``, where it is kept too.
 
 Exit status
 -----------
@@ -19,7 +29,8 @@ Exit status
     success.
 1
     a check failed (``check-reproduction``: a claim deviates or is missing, a pinned
-    reference result moved).
+    reference result moved); or an unexpected error, which is a bug: its traceback is
+    on standard error, or with ``--log`` in the log file.
 2
     a user error: an input file that is missing, empty, truncated, not of its format or
     lacks a variable or column its reader needs; an invalid configuration or argument.
@@ -36,6 +47,7 @@ codes, as :mod:`argparse` does for a malformed command line.
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import logging
 import signal
@@ -44,6 +56,7 @@ import time
 
 from . import __version__
 from . import config as cfg
+from . import console
 from .io.errors import DiskFullError, InputError, Interrupted
 from .model import ParameterError
 
@@ -54,7 +67,8 @@ EXIT_OK, EXIT_CHECK_FAILED, EXIT_USER_ERROR, EXIT_DISK_FULL = 0, 1, 2, 3
 
 EPILOG = """exit status:
   0         success
-  1         a check failed (check-reproduction)
+  1         a check failed (check-reproduction), or an unexpected error (a bug: its
+            traceback is on standard error or, with --log, in the log file)
   2         a user error: an input file missing, empty, truncated, not of its format
             or lacking a variable or column; an invalid configuration or argument
   3         an output could not be written: disk full or quota exceeded
@@ -92,6 +106,40 @@ def _load_slice(args) -> dict:
     return cfg.numeric_slice(cfg.case_slice(config, args.study, args.case))
 
 
+def _trajectory_seconds(slice_: dict) -> float | None:
+    """The estimate (:mod:`dualspin.cost`) of the simulated time one job integrates [s].
+
+    An upper bound; None where the study integrates nothing or the estimate cannot be
+    made (it only sizes the progress bar).
+    """
+    from .cost import estimate
+
+    study = slice_["study"]
+    config = {key: value for key, value in slice_.items() if key != "study"}
+    config["studies"] = {study["name"]: {**study["settings"],
+                                         "cases": {study["case"]: study["spec"]}}}
+    try:
+        cases = estimate(config).cases
+    except (KeyError, TypeError, ValueError):
+        return None
+    return cases[0].trajectory_seconds if cases else None
+
+
+def _progress_bar_wanted(args) -> bool:
+    """``--progress``/``--no-progress``, else a bar when standard error is a terminal and
+    no log file takes the details."""
+    if getattr(args, "progress", None) is not None:
+        return args.progress
+    return getattr(args, "log", None) is None and sys.stderr.isatty()
+
+
+def _done(args, what: str) -> None:
+    """The command's one line on standard output (and in the log)."""
+    line = console.done_line(_label(args), what, time.perf_counter() - args.start)
+    log.info("%s", line, extra={"console": False})
+    print(line, flush=True)
+
+
 def cmd_run(args) -> None:
     from .io import write_dataset
     from .studies import STUDY_FUNCTIONS
@@ -100,13 +148,20 @@ def cmd_run(args) -> None:
         raise cfg.ConfigError(f"study {args.study!r}: must be one of {sorted(STUDY_FUNCTIONS)}")
     slice_ = _load_slice(args)
     func = STUDY_FUNCTIONS[args.study]
-    t0 = time.perf_counter()
-    log.info("%s/%s: start", args.study, args.case)
-    ds = func(slice_, progress=lambda msg: log.info("%s/%s: %s", args.study, args.case, msg))
+    label = _label(args)
+    wanted = args.progress_bar
+    total = _trajectory_seconds(slice_) if wanted else None
+    log.info("%s: start", label)
+    with console.ProgressBar(label, total, enabled=wanted) as bar:
+        def progress(msg: str) -> None:
+            log.info("%s: %s", label, msg)
+            bar.message(msg)
+
+        ds = func(slice_, progress=progress)
     write_dataset(ds, args.out, title=TITLES[args.study], config_sha256=cfg.slice_sha256(slice_),
                   command=f"dualspin run {args.study} {args.case}")
-    log.info("%s/%s: wrote %s in %.1f s", args.study, args.case, args.out,
-             time.perf_counter() - t0)
+    log.info("%s: wrote %s", label, args.out)
+    _done(args, console.result_summary(ds))
 
 
 def cmd_reproduction(args) -> None:
@@ -116,8 +171,9 @@ def cmd_reproduction(args) -> None:
     table = reproduction_table(collect_claims(read_dataset(p) for p in args.inputs))
     with atomic_path(args.out) as tmp:
         table.to_csv(tmp, index=False)
-    counts = table["verdict"].value_counts().to_dict()
-    log.info("wrote %s: %d claims %s", args.out, len(table), counts)
+    counts = table["verdict"].value_counts()
+    _done(args, f"{args.out}, {len(table)} claims from {len(args.inputs)} outputs: "
+                + ", ".join(f"{int(n)} {verdict}" for verdict, n in counts.items()))
 
 
 def cmd_check(args) -> None:
@@ -159,10 +215,12 @@ def cmd_figure(args) -> None:
         if len(args.inputs) != 1:
             raise InputError(f"figure table3: takes one input, the reproduction table (CSV); "
                              f"got {len(args.inputs)}: {' '.join(args.inputs)}")
-        FIGURES["table3"](read_table(args.inputs[0], REQUIRED_COLUMNS), args.out)
+        table = read_table(args.inputs[0], REQUIRED_COLUMNS)
+        FIGURES["table3"](table, args.out)
+        _done(args, f"{args.out}.{{csv,md,png,svg}} from {len(table)} claims")
     else:
         FIGURES[args.name]([read_dataset(p) for p in args.inputs], args.out)
-    log.info("figure %s written to %s.*", args.name, args.out)
+        _done(args, f"{args.out}.{{png,svg}} from {len(args.inputs)} study outputs")
 
 
 def cmd_report(args) -> None:
@@ -176,8 +234,7 @@ def cmd_report(args) -> None:
     else:
         config = None
     write_report(args.out, args.table, args.figures, args.datasets, config)
-    log.info("report written to %s (%d figures, %d outputs)", args.out, len(args.figures),
-             len(args.datasets))
+    _done(args, f"{args.out} ({len(args.figures)} figures, {len(args.datasets)} study outputs)")
 
 
 def _config_json(text: str, schema: str | None) -> dict:
@@ -202,43 +259,129 @@ def cmd_validate(args) -> None:
     print(summary(config, args.schema))
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="dualspin", description="Angular motion of dual-spin rockets in wind: studies, tables, figures.",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--version", action="version", version=f"dualspin {__version__}")
-    parser.add_argument("-q", "--quiet", action="store_true", help="log warnings only")
-    sub = parser.add_subparsers(dest="command", required=True)
+#: Width of the one-line purposes in the help [characters].
+_PURPOSE_WIDTH = 78
 
-    p = sub.add_parser("run", help="run one case of a study and write its NetCDF file")
-    p.add_argument("study")
-    p.add_argument("case")
+
+def _one_line(text: str) -> str:
+    """A text as one line of at most :data:`_PURPOSE_WIDTH` characters."""
+    text = " ".join(text.replace("``", "").split())
+    if len(text) <= _PURPOSE_WIDTH:
+        return text
+    return text[:_PURPOSE_WIDTH - 1].rsplit(" ", 1)[0] + "…"
+
+
+def study_purposes() -> dict[str, str]:
+    """Every study the command runs, with its one-line purpose (:data:`TITLES`)."""
+    from .studies import STUDY_FUNCTIONS
+
+    return {name: _one_line(TITLES.get(name, "")) for name in STUDY_FUNCTIONS}
+
+
+def figure_purposes() -> dict[str, str]:
+    """Every figure and table the command draws, with the first paragraph of its docstring
+    as its purpose (less the files it writes, which all figures share)."""
+    from .figures import FIGURES
+
+    out = {}
+    for name, function in FIGURES.items():
+        text = (inspect.getdoc(function) or "").split("\n\n")[0]
+        out[name] = _one_line(text.split(" Writes ")[0])
+    return out
+
+
+def _listing(title: str, purposes: dict[str, str]) -> str:
+    width = max(len(name) for name in purposes) + 2
+    return "\n".join([f"{title}:"] + [f"  {name:<{width}}{text}" for name, text in purposes.items()])
+
+
+class _Parser(argparse.ArgumentParser):
+    """A parser whose epilog is put together only when the help is shown (listing the
+    studies and figures imports them: numba and matplotlib, seconds a job need not pay)."""
+
+    def __init__(self, *args, listings: tuple[str, ...] = (), **kwargs):
+        kwargs.setdefault("formatter_class", argparse.RawDescriptionHelpFormatter)
+        kwargs.setdefault("epilog", EPILOG)
+        super().__init__(*args, **kwargs)
+        self.listings = listings
+
+    def format_help(self) -> str:
+        parts = {"studies": lambda: _listing("studies (dualspin run STUDY CASE)", study_purposes()),
+                 "figures": lambda: _listing("figures and tables (dualspin figure NAME)",
+                                             figure_purposes())}
+        self.epilog = "\n\n".join([parts[k]() for k in self.listings] + [EPILOG])
+        return super().format_help()
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="dualspin",
+        description="Angular motion of dual-spin rockets in wind: studies, tables, figures.\n\n"
+                    "Each command that makes something prints one line: what it made, its key "
+                    "result\nand its wall time. The details go to standard error, or with "
+                    "--log FILE to that file.",
+        listings=("studies", "figures"))
+    parser.add_argument("--version", action="version", version=f"dualspin {__version__}")
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="show only warnings and errors on standard error (a log file still "
+                             "gets everything)")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    logged = argparse.ArgumentParser(add_help=False)
+    logged.add_argument("--log", metavar="FILE",
+                        help="write the details (progress, timestamps, an error's traceback) to "
+                             "FILE instead of standard error, which then shows only notices, "
+                             "warnings and errors")
+
+    p = sub.add_parser("run", parents=[logged], listings=("studies",),
+                       help="run one case of a study and write its NetCDF file",
+                       description="Run one case of a study and write its NetCDF file; print "
+                                   "the key result (the study's first claim) and the wall time.")
+    p.add_argument("study", help="the study: one of those listed below")
+    p.add_argument("case", help="a case of that study in the configuration "
+                                "(studies.STUDY.cases)")
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--config", help="YAML configuration file")
     src.add_argument("--slice", help="configuration slice: JSON text or a JSON file (from the workflow)")
     p.add_argument("--schema", help="JSON schema (default: workflow/schemas/config.schema.yaml)")
     p.add_argument("--out", required=True, help="NetCDF file to write")
+    p.add_argument("--progress", action="store_true", default=None,
+                   help="show a progress bar with the time left on standard error (the default "
+                        "when standard error is a terminal and there is no --log)")
+    p.add_argument("--no-progress", dest="progress", action="store_false",
+                   help="never show the progress bar")
     p.set_defaults(func=cmd_run)
 
-    p = sub.add_parser("reproduction", help="build the reproduction table from study outputs")
-    p.add_argument("--out", required=True)
-    p.add_argument("inputs", nargs="+")
+    p = sub.add_parser("reproduction", parents=[logged],
+                       help="build the reproduction table from study outputs",
+                       description="Merge the claims of the study outputs with the paper's "
+                                   "values into the reproduction table (CSV).")
+    p.add_argument("--out", required=True, help="CSV file to write")
+    p.add_argument("inputs", nargs="+", help="study outputs (NetCDF)")
     p.set_defaults(func=cmd_reproduction)
 
-    p = sub.add_parser("check-reproduction", help="fail if an expected claim deviates")
-    p.add_argument("table")
+    p = sub.add_parser("check-reproduction", help="fail if an expected claim deviates",
+                       description="Exit 1 if a claim the model is expected to reproduce is "
+                                   "outside its tolerance, or a pinned reference result moved.")
+    p.add_argument("table", help="the reproduction table (CSV)")
     p.add_argument("--strict", action="store_true", help="also fail on claims not computed")
     p.add_argument("--no-reference", action="store_true",
                    help="skip the pinned reference results (data/reference_values.csv)")
     p.set_defaults(func=cmd_check)
 
-    p = sub.add_parser("figure", help="draw a paper figure from study outputs")
-    p.add_argument("name")
+    p = sub.add_parser("figure", parents=[logged], listings=("figures",),
+                       help="draw a paper figure from study outputs",
+                       description="Draw one figure (PNG and SVG) from study outputs, or Table 3 "
+                                   "from the reproduction table.")
+    p.add_argument("name", help="the figure: one of those listed below")
     p.add_argument("--out", required=True, help="output path without extension")
-    p.add_argument("inputs", nargs="+")
+    p.add_argument("inputs", nargs="+",
+                   help="study outputs (NetCDF); for table3 the reproduction table (CSV)")
     p.set_defaults(func=cmd_figure)
 
-    p = sub.add_parser("report", help="write the self-contained HTML reproduction report")
+    p = sub.add_parser("report", parents=[logged],
+                       help="write the self-contained HTML reproduction report",
+                       description="Write the reproduction report as one self-contained HTML "
+                                   "file.")
     p.add_argument("--out", required=True, help="HTML file to write")
     p.add_argument("--table", required=True, help="the reproduction table (CSV)")
     p.add_argument("--figures", nargs="*", default=[], help="figure images (PNG)")
@@ -249,17 +392,39 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--schema", help="JSON schema for --config")
     p.set_defaults(func=cmd_report)
 
-    p = sub.add_parser("validate-config", help="check a configuration file")
-    p.add_argument("config")
-    p.add_argument("--schema")
+    p = sub.add_parser("validate-config", help="check a configuration file",
+                       description="Check a configuration file and print what it would cost.")
+    p.add_argument("config", help="YAML configuration file")
+    p.add_argument("--schema", help="JSON schema (default: workflow/schemas/config.schema.yaml)")
     p.set_defaults(func=cmd_validate)
     return parser
 
 
+def _label(args) -> str:
+    """How the command names itself on the console: ``study/case``, a figure's name, ..."""
+    if args.command == "run":
+        return f"{args.study}/{args.case}"
+    if args.command == "figure":
+        return args.name
+    return args.command
+
+
 def _fail(command: str, message: str, code: int) -> None:
-    """One paragraph on standard error, then exit with ``code``."""
-    print(f"dualspin {command}: error: {message}", file=sys.stderr)
+    """One paragraph on standard error (pointing to the log file, if any), then exit.
+
+    ``command`` is the subcommand, with the job it ran (``run study/case``, ``figure
+    fig3``) so that a failure among parallel jobs names its own.
+    """
+    where = console.log_file()
+    log.error("%s", message, extra={"console": False})
+    print(f"dualspin {command}: error: {message}" + (f"\nsee {where}" if where else ""),
+          file=sys.stderr)
     raise SystemExit(code)
+
+
+def _job(args) -> str:
+    """The subcommand and, for ``run`` and ``figure``, what it makes: ``run study/case``."""
+    return f"{args.command} {_label(args)}" if args.command in ("run", "figure") else args.command
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -267,27 +432,43 @@ def main(argv: list[str] | None = None) -> int:
 
     The one place where the typed errors of the readers and writers become messages:
     input and configuration errors exit 2, a full disk 3, a termination signal
-    128 + its number.  Any other exception is a bug and keeps its traceback.
+    128 + its number.  Any other exception is a bug: it keeps its traceback, on
+    standard error or, with ``--log``, in the log file (exit status 1).
     """
+    start = time.perf_counter()
     args = build_parser().parse_args(argv)
-    logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO,
-                        format="%(asctime)s dualspin %(levelname)s %(message)s",
-                        datefmt="%H:%M:%S", stream=sys.stderr)
+    args.start = start
+    args.progress_bar = _progress_bar_wanted(args)
+    try:
+        console.configure_logging(label=_label(args), log_path=getattr(args, "log", None),
+                                  quiet=args.quiet,
+                                  details_to_console=(getattr(args, "log", None) is None
+                                                      and not args.progress_bar))
+    except OSError as exc:
+        print(f"dualspin {args.command}: error: --log {args.log}: cannot be written "
+              f"({exc.strerror or exc})", file=sys.stderr)
+        raise SystemExit(EXIT_USER_ERROR) from None
     try:
         args.func(args)
     except (InputError, cfg.ConfigError, ParameterError) as exc:
-        _fail(args.command, str(exc), EXIT_USER_ERROR)
+        _fail(_job(args), str(exc), EXIT_USER_ERROR)
     except json.JSONDecodeError as exc:
-        _fail(args.command, f"not valid JSON ({exc})", EXIT_USER_ERROR)
+        _fail(_job(args), f"not valid JSON ({exc})", EXIT_USER_ERROR)
     except (FileNotFoundError, IsADirectoryError, NotADirectoryError, PermissionError) as exc:
         where = f"{exc.filename}: " if exc.filename else ""
-        _fail(args.command, f"{where}{exc.strerror or exc}", EXIT_USER_ERROR)
+        _fail(_job(args), f"{where}{exc.strerror or exc}", EXIT_USER_ERROR)
     except DiskFullError as exc:
-        _fail(args.command, str(exc), EXIT_DISK_FULL)
+        _fail(_job(args), str(exc), EXIT_DISK_FULL)
     except Interrupted as exc:
-        _fail(args.command, f"{exc}; the file being written was removed", 128 + exc.signum)
+        _fail(_job(args), f"{exc}; the file being written was removed", 128 + exc.signum)
     except KeyboardInterrupt:
-        _fail(args.command, "interrupted", 128 + signal.SIGINT)
+        _fail(_job(args), "interrupted", 128 + signal.SIGINT)
+    except Exception as exc:
+        if console.log_file() is None:
+            raise
+        log.exception("unexpected error", extra={"console": False})
+        _fail(_job(args), f"unexpected error (a bug): {type(exc).__name__}: {exc}; the "
+                            "traceback is in the log", EXIT_CHECK_FAILED)
     return EXIT_OK
 
 
