@@ -14,7 +14,7 @@ rule fig3_phase_trajectories:
     log:
         "results/logs/fig3.log",
     shell:
-        "dualspin figure fig3 --out reports/figures/fig3 {input} 2> {log}"
+        "dualspin figure fig3 --out reports/figures/fig3 {input} --log {log}"
 
 
 rule fig4_equilibrium_branches:
@@ -29,7 +29,7 @@ rule fig4_equilibrium_branches:
     log:
         "results/logs/fig4.log",
     shell:
-        "dualspin figure fig4 --out reports/figures/fig4 {input} 2> {log}"
+        "dualspin figure fig4 --out reports/figures/fig4 {input} --log {log}"
 
 
 rule table3_comparison:
@@ -44,7 +44,7 @@ rule table3_comparison:
     log:
         "results/logs/table3.log",
     shell:
-        "dualspin figure table3 --out reports/table3 {input} 2> {log}"
+        "dualspin figure table3 --out reports/table3 {input} --log {log}"
 
 
 # §4.3-4.4: projection sequences (Figs. 6, 8-11), the Hopf analysis (Fig. 7 and the
@@ -66,7 +66,7 @@ rule fig6_density_sequence:
     log:
         "results/logs/fig6.log",
     shell:
-        "dualspin figure fig6 --out reports/figures/fig6 {input} 2> {log}"
+        "dualspin figure fig6 --out reports/figures/fig6 {input} --log {log}"
 
 
 rule fig7_limit_cycle:
@@ -81,7 +81,7 @@ rule fig7_limit_cycle:
     log:
         "results/logs/fig7.log",
     shell:
-        "dualspin figure fig7 --out reports/figures/fig7 {input} 2> {log}"
+        "dualspin figure fig7 --out reports/figures/fig7 {input} --log {log}"
 
 
 rule fig8_wind_density_sequences:
@@ -98,7 +98,7 @@ rule fig8_wind_density_sequences:
     log:
         "results/logs/fig8.log",
     shell:
-        "dualspin figure fig8 --out reports/figures/fig8 {input} 2> {log}"
+        "dualspin figure fig8 --out reports/figures/fig8 {input} --log {log}"
 
 
 rule fig9_wind_sequence:
@@ -113,7 +113,7 @@ rule fig9_wind_sequence:
     log:
         "results/logs/fig9.log",
     shell:
-        "dualspin figure fig9 --out reports/figures/fig9 {input} 2> {log}"
+        "dualspin figure fig9 --out reports/figures/fig9 {input} --log {log}"
 
 
 rule fig10_static_moment_sequences:
@@ -129,7 +129,7 @@ rule fig10_static_moment_sequences:
     log:
         "results/logs/fig10.log",
     shell:
-        "dualspin figure fig10 --out reports/figures/fig10 {input} 2> {log}"
+        "dualspin figure fig10 --out reports/figures/fig10 {input} --log {log}"
 
 
 rule fig11_damping_moment_sequences:
@@ -145,7 +145,7 @@ rule fig11_damping_moment_sequences:
     log:
         "results/logs/fig11.log",
     shell:
-        "dualspin figure fig11 --out reports/figures/fig11 {input} 2> {log}"
+        "dualspin figure fig11 --out reports/figures/fig11 {input} --log {log}"
 
 
 rule fig12_critical_trajectory:
@@ -160,7 +160,7 @@ rule fig12_critical_trajectory:
     log:
         "results/logs/fig12.log",
     shell:
-        "dualspin figure fig12 --out reports/figures/fig12 {input} 2> {log}"
+        "dualspin figure fig12 --out reports/figures/fig12 {input} --log {log}"
 
 
 rule hopf_analysis_figure:
@@ -175,4 +175,4 @@ rule hopf_analysis_figure:
     log:
         "results/logs/hopf.log",
     shell:
-        "dualspin figure hopf --out reports/figures/hopf {input} 2> {log}"
+        "dualspin figure hopf --out reports/figures/hopf {input} --log {log}"

@@ -18,4 +18,4 @@ rule html_report:
         "results/logs/report.log",
     shell:
         "dualspin report --out {output} --table {input.table} --figures {input.figures} "
-        "--datasets {input.datasets} --config-json {params.config:q} 2> {log}"
+        "--datasets {input.datasets} --config-json {params.config:q} --log {log}"

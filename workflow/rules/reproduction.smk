@@ -12,4 +12,4 @@ rule reproduction_table:
     log:
         "results/logs/reproduction.log",
     shell:
-        "dualspin reproduction --out {output} {input} 2> {log}"
+        "dualspin reproduction --out {output} {input} --log {log}"

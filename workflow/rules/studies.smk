@@ -13,6 +13,10 @@ wildcard_constraints:
 # A study job's numba pool (the batched integrations) has as many threads as Snakemake
 # gives the job, 2 unless `--set-threads run_study=N`; Snakemake caps it at --cores and
 # sets the BLAS pools (OMP_NUM_THREADS, ...) to the same count.
+# Every job of the workflow writes its details to its log (`--log`, the study's progress
+# with timestamps; an error's traceback) and its one result line to standard output,
+# which Snakemake passes to the console; its standard error carries only the notices
+# (kernels being compiled, warnings, an error's paragraph with the path of the log).
 rule run_study:
     input:
         slice=slice_input,
@@ -27,4 +31,4 @@ rule run_study:
         "results/logs/{study}/{case}.log",
     shell:
         "NUMBA_NUM_THREADS={threads} dualspin run {wildcards.study} {wildcards.case} "
-        "--slice {params.slice} --out {output} 2> {log}"
+        "--slice {params.slice} --out {output} --log {log}"
