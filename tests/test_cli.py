@@ -120,6 +120,64 @@ def test_help_documents_the_exit_statuses(capsys):
         assert meaning in line, (code, out)
 
 
+def _help(capsys, *argv: str) -> str:
+    with pytest.raises(SystemExit) as info:
+        main([*argv, "--help"])
+    assert info.value.code == 0
+    return capsys.readouterr().out
+
+
+def _listing(out: str, title: str) -> dict[str, str]:
+    """``{name: purpose}`` of the help's block headed ``title...:``, up to a blank line."""
+    lines = out.splitlines()
+    start = next((i for i, ln in enumerate(lines) if ln.startswith(title)), None)
+    if start is None:
+        return {}
+    block = {}
+    for line in lines[start + 1:]:
+        if not line.strip():
+            break
+        name, _, purpose = line.strip().partition(" ")
+        block[name] = purpose.strip()
+    return block
+
+
+def test_help_lists_every_study_and_figure_with_its_purpose(capsys):
+    from dualspin.cli import TITLES
+    from dualspin.figures import FIGURES
+    from dualspin.studies import STUDY_FUNCTIONS
+
+    top, run, figure = _help(capsys), _help(capsys, "run"), _help(capsys, "figure")
+    for out in (top, run):
+        studies = _listing(out, "studies")
+        assert list(studies) == list(STUDY_FUNCTIONS), out
+        for name, purpose in studies.items():
+            # the title, whole or cut at a word with an ellipsis
+            assert purpose and TITLES[name].startswith(purpose.removesuffix("…")), (name, out)
+    for out in (top, figure):
+        figures = _listing(out, "figures")
+        assert list(figures) == list(FIGURES), out
+        for name, purpose in figures.items():
+            first = " ".join(FIGURES[name].__doc__.split()).replace("``", "")
+            assert purpose and first.startswith(purpose.removesuffix("…")), (name, purpose)
+    assert _listing(figure, "studies") == {} and _listing(run, "figures") == {}
+
+
+@pytest.mark.parametrize("command", ["run", "reproduction", "check-reproduction", "figure",
+                                     "report", "validate-config"])
+def test_every_subcommand_help_documents_the_exit_statuses(capsys, command):
+    out = _help(capsys, command)
+    assert "exit status:" in out
+    for code in ("0", "1", "2", "3", "130, 143"):
+        assert any(ln.strip().startswith(code + " ") for ln in out.splitlines()), (code, out)
+
+
+def test_run_help_explains_the_log_and_the_progress_bar(capsys):
+    out = _help(capsys, "run")
+    for option in ("--log FILE", "--progress", "--no-progress"):
+        assert option in out, option
+
+
 def test_check_reproduction_fails_on_a_deviating_claim(tmp_path, capsys):
     table = tmp_path / "r.csv"
     table.write_text("claim,paper,reproduced,unit,abs_diff,rel_diff,tolerance,verdict,note,"
