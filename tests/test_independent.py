@@ -149,7 +149,7 @@ def test_first_lyapunov_coefficient_is_judged_by_its_sign_and_its_normalisation_
     html = hopf_section(ReportInputs(table=table, datasets=[
         DatasetEntry("results/hopf/fp1_rho.nc", "hopf", "fp1_rho", hopf_dataset())]))
     assert "⟨q, q⟩ = q̄ᵀq = 1" in html and "⟨p, q⟩ = 1" in html
-    assert "(rad, rad, rad/s, rad/s)" in html and "its sign" in html
+    assert "(rad, rad, rad s⁻¹, rad s⁻¹)" in html and "its sign" in html
 
 
 # ----------------------------------------------------------------- SciPy trajectories

@@ -1,7 +1,9 @@
 """The HTML reproduction report: built from synthetic study outputs, checked as HTML (a
-row per claim, escaped text, embedded PNGs that decode, nothing external) and rendered
-in headless Chromium at phone width (no console messages, every image decoded by the
-browser, nothing wider than the screen outside the scrolling tables)."""
+row per claim, escaped text, embedded PNGs that decode, nothing external, units spelled
+one way, checks in words, the recorded reason of every value not computed) and rendered
+in headless Chromium at phone and desktop width (no console messages, every image
+decoded by the browser, nothing wider than the screen outside the scrolling tables, the
+first claim's verdict and values on screen, every figure opening at its full size)."""
 
 from __future__ import annotations
 
@@ -21,17 +23,26 @@ import xarray as xr
 import yaml
 from PIL import Image
 
-from bifurcation_data import (critical_dataset, fig10_sequences, fig10_thresholds, hopf_dataset,
-                              sequence_dataset, threshold_dataset)
+from bifurcation_data import (claims, critical_dataset, fig10_sequences, fig10_thresholds,
+                              hopf_dataset, sequence_dataset, threshold_dataset)
 from dualspin.cli import main
 from dualspin.figures import critical_trajectory, density_sequence, static_moment_sequences
 from dualspin.io import write_dataset
 from dualspin.reproduction import collect_claims, reproduction_table
 from dualspin.report import build_report, load_inputs, write_report
+from dualspin.report.markup import png_size
 
 ROOT = Path(__file__).resolve().parents[1]
 HOSTILE = "<script>alert('x')</script> & \"quoted\""
 PHONE = (390, 2000)   # [px] viewport of the phone-width checks
+#: [px] viewports of the layout checks: a phone and a laptop.
+VIEWPORTS = ((390, 844), (1280, 800))
+#: Claims the table prints in words or with units: id -> (value, CF unit, check passed).
+WORDED_CLAIMS = {"thr.mz2_wind60.wz_first": (-4.1, "rad-3", 1.0),
+                 "eig.fp1.wy10.class": (1.0, "1", 1.0),
+                 "phase.fp1_wy.delta1_centre_shift": (-0.0566, "deg/(m s-1)", np.nan),
+                 "hopf.cycle_amplitude": (7.7e-8, "deg", np.nan),
+                 "eig.fp1.wy10.mode1.re": (-0.4799, "s-1", np.nan)}
 
 
 def calibration_dataset() -> xr.Dataset:
@@ -55,6 +66,16 @@ def calibration_dataset() -> xr.Dataset:
         attrs={"case": "table3", "perturbations": 200, "rounding": 0.005})
 
 
+def worded_claims_dataset() -> xr.Dataset:
+    """An output holding :data:`WORDED_CLAIMS`."""
+    ids = list(WORDED_CLAIMS)
+    values, units, passes = zip(*WORDED_CLAIMS.values())
+    return xr.Dataset(claims(ids, values, list(units), list(passes)),
+                      coords={"claim": ("claim", np.array(ids, dtype=object),
+                                        {"units": "1", "long_name": "claim id"})},
+                      attrs={"case": "fp1_wy10"})
+
+
 def synthetic_outputs() -> dict[str, xr.Dataset]:
     """results/<study>/<case>.nc -> Dataset, in the schemas of the studies."""
     out = {"results/projection_sequence/fp1_rho.nc": sequence_dataset(),
@@ -62,7 +83,8 @@ def synthetic_outputs() -> dict[str, xr.Dataset]:
            "results/hopf/fp1_rho_wy20.nc": hopf_dataset("fp1_rho_wy20", hopf_density=np.nan,
                                                         portrait=False),
            "results/critical_trajectory/fp2_mz2_22p7.nc": critical_dataset(),
-           "results/calibration/table3.nc": calibration_dataset()}
+           "results/calibration/table3.nc": calibration_dataset(),
+           "results/eigenvalues/fp1_wy10.nc": worded_claims_dataset()}
     for ds in fig10_sequences():
         out[f"results/projection_sequence/{ds.attrs['case']}.nc"] = ds
     for ds in fig10_thresholds():
@@ -201,7 +223,7 @@ def test_hopf_parameters_calibration_and_provenance(run):
     html = run["html"]
     hopf = html[html.index('<section id="hopf">'):html.index('<section id="parameters">')]
     assert "The paper’s protocol" in hopf and "The rigorous analysis" in hopf
-    assert "crosses the imaginary axis at ρ = 0.42 kg/m³" in hopf
+    assert "crosses the imaginary axis at ρ = 0.42 kg m⁻³" in hopf
     assert "the bifurcation is subcritical" in hopf
     assert "there is no Hopf point in that range" in hopf      # the NaN case
     params = html[html.index('<section id="parameters">'):html.index('<section id="calibration">')]
@@ -386,3 +408,238 @@ def test_report_counts_failed_trajectories_and_says_why_a_threshold_is_missing(t
     assert "the solver could not finish the run (stopped at t = 5 s)" in html
     assert ("not found: checked end: solver failure (max_steps) at cm_alpha3 = 80 at t = 0.4 s"
             in html)
+
+
+# ----------------------------------------------------------------- units, words, reasons
+
+class Text(HTMLParser):
+    """The text a reader sees, outside ``<code>`` (identifiers, paths, hashes) and
+    ``<style>``."""
+
+    def __init__(self):
+        super().__init__()
+        self.skip = 0
+        self.parts: list[str] = []
+
+    def handle_starttag(self, tag, attrs):
+        self.skip += tag in ("code", "style")
+
+    def handle_endtag(self, tag):
+        self.skip -= tag in ("code", "style")
+
+    def handle_data(self, data):
+        if not self.skip:
+            self.parts.append(data)
+
+
+def visible_text(html: str) -> str:
+    parser = Text()
+    parser.feed(html)
+    return " ".join(parser.parts)
+
+
+#: Spellings the report must not print: slash and CF exponent units, "deg" after a
+#: number, numbers in exponent form.
+OTHER_SPELLINGS = re.compile(r"\b1/s\b|\bs-1\b|rad/s|\bm/s\b|kg/m|\bm-3\b|\brad-[123]\b"
+                             r"|\d ?deg\b|\d[eE][+-]?\d")
+
+
+def claim_cells(html: str, claim: str) -> dict[str, str]:
+    """Column name -> text of the cells of the first row of ``claim``."""
+    row = re.search(rf'<tr data-claim="{re.escape(claim)}" [^>]*>(.*?)</tr>', html).group(1)
+    return {name: re.sub(r"\s+", " ", visible_text(cell)).strip()
+            for name, cell in re.findall(r'<td[^>]*class="[^"]*\bc-([a-z]+)[^"]*"[^>]*>(.*?)</td>',
+                                         row)}
+
+
+def test_the_table_and_text_spell_units_one_way(run):
+    text = visible_text(run["html"])
+    assert not OTHER_SPELLINGS.findall(text), sorted(set(OTHER_SPELLINGS.findall(text)))
+    for unit in ("s⁻¹", "m s⁻¹", "kg m⁻³", "rad⁻³", "°"):
+        assert unit in text
+    re_row = claim_cells(run["html"], "eig.fp1.wy10.mode1.re")
+    assert re_row["paper"] == "−0.48 s⁻¹" and re_row["reproduced"] == "−0.4799 s⁻¹"
+    assert re_row["tolerance"] == "±0.01 s⁻¹" and re_row["difference"] == "+0.0001 s⁻¹ (+0.021 %)"
+    amplitude = claim_cells(run["html"], "hopf.cycle_amplitude")
+    assert amplitude["reproduced"] == "7.7 × 10⁻⁸°" and amplitude["paper"] == "1.6°"
+    assert amplitude["difference"] == "−1.6° (−100 %)"
+
+
+def test_directions_and_checks_read_in_words(run):
+    html = run["html"]
+    first = claim_cells(html, "thr.mz2_wind60.wz_first")
+    assert first["paper"] == "yes" and first["verdict"] == "reproduced"
+    assert first["reproduced"] == "w_z2 destabilises first: yes (lateral minus vertical −4.1 rad⁻³)"
+    focus = claim_cells(html, "eig.fp1.wy10.class")
+    assert focus["reproduced"] == "stable focus: yes" and focus["paper"] == "yes"
+    shift = claim_cells(html, "phase.fp1_wy.delta1_centre_shift")
+    assert shift["paper"] == "negative" and shift["reproduced"] == "−0.0566 °/(m s⁻¹)"
+    assert shift["tolerance"] == "same sign" and shift["difference"] == ""
+    pending = claim_cells(html, "phase.fp1_wz.delta2_amplitude_change")   # no output computes it
+    assert pending["paper"] == "positive" and pending["reproduced"] == "no value"
+
+
+def reasons_outputs() -> dict[str, xr.Dataset]:
+    """Outputs with values NaN for a recorded reason, in each of the places studies keep
+    it: a ``*_reason`` variable over the value's dimensions, a scalar one named after the
+    value's prefix, a ``reason`` attribute of the value."""
+    calibration = calibration_dataset()
+    calibration["check_value"][0] = np.nan
+    calibration["check_reason"] = ("check", np.array(["the refit leaves the model's range at "
+                                                      "m_y = -41"], dtype=object),
+                                   {"units": "1", "long_name": "why the check failed to give a "
+                                                               "value (empty where it gave one)"})
+    hopf = hopf_dataset("fp1_rho_wy20", hopf_density=np.nan, portrait=False)
+    for name in ("hopf_frequency", "first_lyapunov"):
+        hopf[name] = hopf[name].copy(data=np.nan)
+    del hopf.attrs["criticality"]
+    hopf["hopf_reason"] = ((), "no complex pair crosses the imaginary axis on the part of the "
+                               "branch found", {"units": "1", "long_name": "why there is no Hopf "
+                                                "point (empty where there is one)"})
+    lost = np.where(hopf["density"].values < 0.3, "equilibrium branch lost before density = "
+                    "0.3: Newton did not converge in 50 iterations", "").astype(object)
+    hopf["equilibrium_reason"] = ("density", lost, {"units": "1", "long_name": "why the "
+                                  "equilibrium is NaN (empty where it was found)"})
+    critical = critical_dataset()
+    critical["delta_c"] = critical["delta_c"].copy(data=np.nan)
+    critical["delta_c"].attrs["reason"] = "m_z2 = 0: the static moment keeps its sign"
+    return {"results/calibration/table3.nc": calibration, "results/hopf/fp1_rho_wy20.nc": hopf,
+            "results/critical_trajectory/fp2_mz2_22p7.nc": critical,
+            "results/threshold/mz2_wind60.nc": threshold_dataset(lost=(1,))}
+
+
+def test_values_not_computed_show_the_reason_the_study_recorded(tmp_path):
+    outputs = reasons_outputs()
+    paths = [write_dataset(ds, tmp_path / rel, title="synthetic", config_sha256="e" * 64)
+             for rel, ds in outputs.items()]
+    table_path = tmp_path / "reproduction.csv"
+    reproduction_table(collect_claims(outputs.values())).to_csv(table_path, index=False)
+    Image.new("RGB", (320, 200), (230, 230, 230)).save(tmp_path / "fig12.png")
+    html = build_report(load_inputs(table_path, [tmp_path / "fig12.png"], paths))
+    lost = int((outputs["results/hopf/fp1_rho_wy20.nc"]["density"].values < 0.3).sum())
+
+    listed = html[html.index('id="not-computed"'):html.index('<section id="figures">')]
+    listed_text = visible_text(listed)
+    for reason in ("the refit leaves the model's range at m_y = -41",
+                   "no complex pair crosses the imaginary axis on the part of the branch found",
+                   "Newton did not converge in 50 iterations",
+                   "m_z2 = 0: the static moment keeps its sign",
+                   "checked end: solver failure (max_steps) at cm_alpha3 = 80 at t = 0.4 s"):
+        assert reason in listed_text, reason
+    assert f"({lost} values)" in listed_text and "density = " in listed_text
+    assert "w_z2 = 60 m s⁻¹" in listed_text            # the lost variant, by its label
+
+    calibration = html[html.index('<section id="calibration">'):html.index('<section id="provenance">')]
+    row = re.search(r"<tr><td><code>cm_magnus\.fp1</code></td>(.*?)</tr>", calibration).group(1)
+    assert "no value: the refit leaves the model&#x27;s range at m_y = -41" in row
+    hopf = visible_text(html[html.index('<section id="hopf">'):html.index('<section id="parameters">')])
+    assert ("no Hopf point for ρ from 0.1 to 1.2 kg m⁻³: no complex pair crosses the imaginary "
+            "axis on the part of the branch found") in hopf
+    assert hopf.count("no value: no complex pair crosses") == 4   # ρ, ω, l1 and the kind
+    figure = visible_text(html[html.index('id="fig-fig12"'):html.index('<section id="hopf">')])
+    assert "δc = no value: m_z2 = 0: the static moment keeps its sign" in figure
+
+
+# ----------------------------------------------------------------- Chromium: layout
+
+#: Loaded beside the report: reads the report in an iframe of the given size once it
+#: has loaded — where the first claim's id, values and verdict are, whether the page
+#: is wider than the screen — then follows each figure's link and measures the image
+#: its target shows, and writes what it found into the page as JSON for --dump-dom.
+LAYOUT_PAGE = """<!DOCTYPE html><html><head><meta charset="utf-8"></head><body style="margin:0">
+<iframe id="page" src="report.html" style="width:%dpx;height:%dpx;border:0"></iframe>
+<script>
+window.addEventListener("load", function () {
+  var frame = document.getElementById("page"), out = {figures: []};
+  var doc, win, images = [];
+  function box(e) {
+    var r = e.getBoundingClientRect();
+    return {left: r.left, right: r.right, top: r.top, bottom: r.bottom};
+  }
+  function finish() {
+    var pre = document.createElement("pre");
+    pre.id = "dualspin-check";
+    pre.textContent = JSON.stringify(out);
+    document.body.appendChild(pre);
+  }
+  function shown(item, image) {
+    item.natural = image.naturalWidth;
+    item.shown = image.getBoundingClientRect().width;
+    item.scrollWidth = doc.documentElement.scrollWidth;
+  }
+  function next(i) {
+    if (i >= images.length) { finish(); return; }
+    var img = images[i], link = img.closest("a[href]");
+    var item = {figure: img.getAttribute("data-figure")};
+    out.figures.push(item);
+    if (!link) { next(i + 1); return; }
+    var href = link.getAttribute("href");
+    item.href = href.slice(0, 40);
+    if (href.indexOf("data:") === 0) {
+      var full = new Image();
+      full.onload = function () { item.natural = full.naturalWidth; item.shown = full.naturalWidth;
+                                  item.scrollWidth = doc.documentElement.scrollWidth; next(i + 1); };
+      full.onerror = function () { next(i + 1); };
+      full.src = href;
+      return;
+    }
+    if (href.charAt(0) !== "#") { next(i + 1); return; }
+    var target = doc.getElementById(decodeURIComponent(href.slice(1)));
+    var image = target && (target.tagName === "IMG" ? target : target.querySelector("img"));
+    if (!image) { next(i + 1); return; }
+    link.click();
+    win.setTimeout(function () { shown(item, image); next(i + 1); }, 50);
+  }
+  try {
+    doc = frame.contentDocument; win = frame.contentWindow;
+    out.clientWidth = doc.documentElement.clientWidth;
+    out.scrollWidth = doc.documentElement.scrollWidth;
+    var row = doc.querySelector("#reproduction tr[data-claim]");
+    var heads = Array.prototype.map.call(row.closest("table").querySelectorAll("thead th"),
+                                         function (th) { return th.textContent.trim(); });
+    out.first = {claim: box(row.querySelector("code")),
+                 paper: box(row.cells[heads.indexOf("paper")]),
+                 reproduced: box(row.cells[heads.indexOf("reproduced")]),
+                 verdict: box(row.querySelector(".verdict"))};
+    out.wrap = box(row.closest(".table-wrap") || doc.body);
+    images = Array.prototype.slice.call(doc.querySelectorAll("img[data-figure]"));
+  } catch (err) { out.error = String(err); finish(); return; }
+  next(0);
+});
+</script></body></html>
+"""
+
+
+@pytest.mark.parametrize("viewport", VIEWPORTS, ids=lambda v: f"{v[0]}px")
+def test_chromium_first_claim_on_screen_and_figures_open_at_full_size(run, chromium, tmp_path,
+                                                                      viewport):
+    width, height = viewport
+    shutil.copy(run["report"], tmp_path / "report.html")
+    (tmp_path / "layout.html").write_text(LAYOUT_PAGE % viewport, encoding="utf-8")
+    proc = run_chromium(chromium, (tmp_path / "layout.html").as_uri(), tmp_path,
+                        "--allow-file-access-from-files", f"--window-size={width + 40},{height + 40}",
+                        "--virtual-time-budget=20000", "--dump-dom")
+    assert console_messages(proc.stderr) == []
+    found = re.search(r'<pre id="dualspin-check">(.*?)</pre>', proc.stdout, re.S)
+    assert found, proc.stdout[-2000:]
+    result = json.loads(found.group(1).replace("&quot;", '"').replace("&amp;", "&"))
+    assert "error" not in result, result
+    assert result["clientWidth"] <= width
+    assert result["scrollWidth"] <= result["clientWidth"]           # no sideways scrolling
+    screen = result["clientWidth"]
+    wrap = result["wrap"]
+    first = result["first"]
+    for name, cell in first.items():            # claim, paper, reproduced, verdict on screen
+        assert cell["right"] > cell["left"], (name, cell)
+        assert 0 <= cell["left"] and cell["right"] <= screen + 0.5, (name, cell, screen)
+        assert wrap["left"] - 0.5 <= cell["left"] and cell["right"] <= wrap["right"] + 0.5, \
+            (name, cell, wrap)             # not hidden in the scrolling box either
+    spread = max(c["bottom"] for c in first.values()) - min(c["top"] for c in first.values())
+    assert spread <= 0.4 * height, first   # seen together, not a screen apart
+    widths = {Path(p).stem: png_size(Path(p).read_bytes())[0] for p in run["pngs"]}
+    assert sorted(f["figure"] for f in result["figures"]) == sorted(widths)
+    for item in result["figures"]:
+        assert item.get("href"), item              # every figure is a link ...
+        assert item.get("natural") == widths[item["figure"]], item   # ... to its full PNG
+        assert abs(item["shown"] - item["natural"]) <= 1, item         # shown at that size
+        assert item["scrollWidth"] <= result["clientWidth"], item     # the page stays put

@@ -3,10 +3,13 @@
 :func:`write_report` reads the reproduction table, the figures (PNG), the study
 outputs (NetCDF) and the configuration, and writes one HTML file with the images
 embedded as ``data:`` URIs and the CSS inline: it opens offline, needs no scripts
-and reads from phone width up.  Sections: the reproduction table grouped by the
-paper's sections, each figure beside the paper's claim and our reading, the Hopf
-analysis beside the paper's protocol, the parameters with their provenance, the
-calibration and the provenance of the run.
+and reads from phone width up (the claims turn into cards on narrow screens, each
+figure opens at its full size).  Sections: the reproduction table grouped by the
+paper's sections, with the reasons the outputs record for the values they could not
+compute; each figure beside the paper's claim and our reading; the Hopf analysis
+beside the paper's protocol; the parameters with their provenance; the calibration;
+the provenance of the run.  Units and numbers are spelled one way throughout
+(:mod:`dualspin.report.units`).
 """
 
 from __future__ import annotations

@@ -11,7 +11,8 @@ import re
 from dataclasses import dataclass
 
 __all__ = ["FigureInfo", "FIGURE_INFO", "SECTION_TITLES", "VERDICT_TEXT", "HOPF_PROTOCOL",
-           "HOPF_RIGOROUS", "section_key", "figure_info"]
+           "HOPF_RIGOROUS", "CHECK_TEXT", "SIGN_TEXT", "section_key", "figure_info",
+           "check_text"]
 
 
 @dataclass(frozen=True)
@@ -43,8 +44,8 @@ FIGURE_INFO = (
     FigureInfo("fig4", "Fig. 4 — equilibrium angles of attack versus wind speed",
                "The equilibrium followed by Newton continuation in each wind component, with the "
                "least-squares slope through the origin.",
-               "The equilibrium moves about linearly with the wind speed (FP1 up to 10 m/s, FP2 up "
-               "to 40 m/s): w_y2 > 0 moves δ1 negative, w_z2 > 0 moves δ2 negative.",
+               "The equilibrium moves about linearly with the wind speed (FP1 up to 10 m s⁻¹, FP2 up "
+               "to 40 m s⁻¹): w_y2 > 0 moves δ1 negative, w_z2 > 0 moves δ2 negative.",
                r"Fig\. 4(?![0-9])", ("fig4",)),
     FigureInfo("table3", "Table 3 — eigenvalues of the Jacobian at the equilibrium",
                "Paper (open markers) against reproduction (dots) in the complex plane.",
@@ -58,13 +59,13 @@ FIGURE_INFO = (
                "it the projection spreads further as ρ falls, which the paper reads as a Hopf "
                "bifurcation in ρ.",
                r"Fig\. 6(?![0-9])", ("fig6",)),
-    FigureInfo("fig7", "Fig. 7 — the 'limit cycle' at ρ = 0.35 kg/m³",
+    FigureInfo("fig7", "Fig. 7 — the 'limit cycle' at ρ = 0.35 kg m⁻³",
                "The motion over the paper's 7-s window beside a long run at the same density.",
-               "At ρ = 0.35 kg/m³ the trajectory is a limit cycle, a periodic solution born at the "
+               "At ρ = 0.35 kg m⁻³ the trajectory is a limit cycle, a periodic solution born at the "
                "Hopf bifurcation, of the amplitude in the table.",
                r"Fig\. 7(?![0-9])", ("fig7",)),
     FigureInfo("fig8", "Fig. 8 — δ1–ρ sequences under wind",
-               "The sequence of Fig. 6 at w_y2 = 0, 20 and 40 m/s, each with its own Hopf point.",
+               "The sequence of Fig. 6 at w_y2 = 0, 20 and 40 m s⁻¹, each with its own Hopf point.",
                "The three sequences look alike: the wind does not move the critical density.",
                r"Fig\. 8(?![0-9])", ("fig6", "fig8")),
     FigureInfo("fig9", "Fig. 9 — δ1–w_y2 projection sequence, linear aerodynamics",
@@ -73,20 +74,20 @@ FIGURE_INFO = (
                "alone does not cause a bifurcation.",
                r"Fig\. 9(?![0-9])", ("fig9",)),
     FigureInfo("fig10", "Fig. 10 — instability from the cubic static moment",
-               "Sequences in m_z2 at 60 m/s wind (a, b) and in the wind at m_z2 = 30 (c, d), with "
+               "Sequences in m_z2 at 60 m s⁻¹ wind (a, b) and in the wind at m_z2 = 30 (c, d), with "
                "the critical values found by bisection and the paper's.",
                "Beyond a critical m_z2 (or wind speed) the amplitude grows rapidly and the motion "
                "diverges; the lateral wind w_z2 destabilises at a lower value than the vertical "
                "wind w_y2.",
                r"Fig\. 10(?![0-9])", ("fig10",)),
     FigureInfo("fig11", "Fig. 11 — instability from the cubic damping moment",
-               "Sequences in m_zz2 at 60 m/s wind (a, b) and in the wind at m_zz2 = −25 (c, d), "
+               "Sequences in m_zz2 at 60 m s⁻¹ wind (a, b) and in the wind at m_zz2 = −25 (c, d), "
                "with the critical values found by bisection and the paper's.",
                "A negative cubic damping term makes the motion diverge beyond a critical value; "
                "again w_z2 destabilises before w_y2.",
                r"Fig\. 11(?![0-9])", ("fig11",)),
     FigureInfo("fig12", "Fig. 12 — the motion near the static-moment threshold",
-               "The δ1–δ2 path and the total angle of attack at m_z2 = 22.7, w_y2 = 60 m/s, with δc "
+               "The δ1–δ2 path and the total angle of attack at m_z2 = 22.7, w_y2 = 60 m s⁻¹, with δc "
                "and δm.",
                "The oscillation amplitude δm comes close to δc = sqrt(−m_z0/m_z2), where the total "
                "static moment changes sign; a little more wind or m_z2 gives δm > δc and the "
@@ -119,11 +120,26 @@ VERDICT_TEXT = {
     "pending": "a claim of the paper that no configured study computes",
 }
 
+#: The checks of the table in words, by claim id: (pattern, what holds, how the value is
+#: shown).  The table prints "w_z2 destabilises first: yes" and the value after it
+#: (``{value}`` stands for the value with its unit); an empty template marks a value
+#: that only codes the outcome (1 for yes), which is then not printed.
+CHECK_TEXT = (
+    (r"^eig\..*\.class$", "stable focus", ""),
+    (r"\.wz_first$", "w_z2 destabilises first", "lateral minus vertical {value}"),
+    (r"\.no_divergence$", "no run diverges", "{value} diverged"),
+    (r"^equilibrium\.fp1_resists_better$", "FP1 resists the wind better",
+     "shift at FP2 / FP1 {value}"),
+)
+
+#: A direction the paper states, by the sign of its code (−1, 0, +1).
+SIGN_TEXT = {-1: "negative", 0: "zero", 1: "positive"}
+
 HOPF_PROTOCOL = (
     "The paper integrates the motion for 7 s, drops the first part as transient, samples δ1 at "
     "a fixed interval and sets the samples of successive densities side by side (Fig. 6). Where "
     "the samples stop collapsing to one point it reads a Hopf bifurcation, and the oscillation "
-    "it sees at ρ = 0.35 kg/m³ it calls a limit cycle (Fig. 7). In a 7-s window, though, an "
+    "it sees at ρ = 0.35 kg m⁻³ it calls a limit cycle (Fig. 7). In a 7-s window, though, an "
     "oscillation that dies away slowly looks just like one that goes on for ever, so this "
     "reading cannot tell a Hopf bifurcation from weak damping.")
 
@@ -136,7 +152,7 @@ HOPF_RIGOROUS = (
     "exists. The hopf study follows the equilibrium in ρ with its eigenvalues, locates the "
     "crossing by root finding, computes l1, continues the periodic orbits from the Hopf point by "
     "shooting (their stability from the Floquet multipliers, folds where the branch turns), and "
-    "runs the motion at ρ = 0.35 kg/m³ far beyond 7 s to see whether the oscillation lasts.")
+    "runs the motion at ρ = 0.35 kg m⁻³ far beyond 7 s to see whether the oscillation lasts.")
 
 
 def section_key(section: str) -> tuple:
@@ -153,3 +169,11 @@ def figure_info(name: str) -> FigureInfo:
         if info.name == name:
             return info
     return FigureInfo(name, name, "", "", r"(?!)", (name,))
+
+
+def check_text(claim: str) -> tuple[str, str] | None:
+    """(what holds, value template) of a check of :data:`CHECK_TEXT`; None if not one."""
+    for pattern, holds, value in CHECK_TEXT:
+        if re.search(pattern, claim):
+            return holds, value
+    return None

@@ -26,7 +26,7 @@ from ..paper import paper_claims
 from .markup import png_size
 
 __all__ = ["DatasetEntry", "ReportInputs", "load_inputs", "read_table", "created_time",
-           "TEXT_COLUMNS", "NUMBER_COLUMNS"]
+           "units_of", "TEXT_COLUMNS", "NUMBER_COLUMNS"]
 
 TEXT_COLUMNS = reproduction.TEXT_COLUMNS
 NUMBER_COLUMNS = reproduction.NUMBER_COLUMNS
@@ -87,6 +87,18 @@ def read_table(path: str | os.PathLike) -> pd.DataFrame:
     sections = paper_claims()["section"].astype(str)
     table["section"] = [sections.get(c, "") for c in table["claim"]]
     return table
+
+
+def units_of(ds: xr.Dataset, name: str) -> str:
+    """The CF unit string of variable ``name`` of an output (``""`` if it has none or
+    names another variable for it, as ``see claim_unit``).
+
+    Every unit the report prints from an output is read here, and printed by
+    :func:`dualspin.report.units.unit_label`."""
+    if name not in ds.variables:
+        return ""
+    units = str(ds[name].attrs.get("units", "")).strip()
+    return "" if units.startswith("see ") else units
 
 
 def _study_of(path: Path, ds: xr.Dataset) -> str:

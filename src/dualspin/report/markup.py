@@ -3,36 +3,35 @@
 Every piece of text that reaches the page goes through :func:`esc`; markup is only
 ever built here from escaped parts.  The page is self-contained: inline CSS, images
 as ``data:`` URIs, no scripts and no external resources.  The CSS is responsive from
-phone width up: text wraps, wide tables scroll inside their own box.
+phone width up: text wraps, wide tables scroll inside their own box, and a table
+of class ``cards`` (the claims) turns into one card per row below :data:`CARD_WIDTH`,
+the values that matter most side by side at the top of each card, and one of class
+``stacked`` into its rows, each cell under its column's name.
+Each figure opens at its full size, its PNG's width in CSS pixels, by a link to
+itself: the ``:target`` rule lifts the width limit, the figure then scrolls sideways
+inside its own box (no script, no second copy of the image).
 """
 
 from __future__ import annotations
 
 import base64
 import html
-import math
 from collections.abc import Iterable, Sequence
 
-__all__ = ["esc", "num", "verdict_badge", "table", "png_data_uri", "png_size", "page", "CSS"]
+from .units import num
+
+__all__ = ["esc", "num", "verdict_badge", "table", "png_data_uri", "png_size",
+           "zoomable_figure", "page", "CSS", "CARD_WIDTH"]
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+#: Screens narrower than this show the claims as cards (896 px at the 16-px font).
+CARD_WIDTH = "56rem"
 NUM = ' class="num"'
 
 
 def esc(text) -> str:
     """``text`` (any object) as HTML-escaped text, quotes included."""
     return html.escape("" if text is None else str(text), quote=True)
-
-
-def num(value, digits: int = 5, *, signed: bool = False) -> str:
-    """A number to ``digits`` significant digits (``—`` if missing or not finite)."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        return "—"
-    if not math.isfinite(v):
-        return "—"
-    return f"{v:+.{digits}g}" if signed else f"{v:.{digits}g}"
 
 
 def verdict_badge(verdict: str) -> str:
@@ -43,21 +42,29 @@ def verdict_badge(verdict: str) -> str:
 
 
 def table(header: Sequence[str], rows: Iterable[Sequence[str]], *, numeric: Iterable[int] = (),
-          row_attrs: Iterable[str] | None = None, caption: str = "", css: str = "") -> str:
+          row_attrs: Iterable[str] | None = None, caption: str = "", css: str = "",
+          columns: Sequence[str] | None = None) -> str:
     """A table in a horizontally scrolling box.
 
     ``header`` is plain text (escaped here); ``rows`` hold ready HTML cells (escape
     text with :func:`esc` first).  Columns listed in ``numeric`` are right-aligned;
     ``row_attrs`` gives extra attributes per row (ready HTML, e.g. ``data-claim="x"``).
+    ``columns`` names each column: its cells get the class ``c-<name>`` and the
+    header as ``data-label``, which the cards of ``css="claims cards"`` print.
     """
     numeric = set(numeric)
     head = "".join(f'<th scope="col"{NUM if k in numeric else ""}>{esc(h)}</th>'
                    for k, h in enumerate(header))
     attrs = list(row_attrs) if row_attrs is not None else None
+
+    def cell_attrs(k: int) -> str:
+        classes = (["num"] if k in numeric else []) + ([f"c-{columns[k]}"] if columns else [])
+        label = f' data-label="{esc(header[k])}"' if columns else ""
+        return (f' class="{esc(" ".join(classes))}"' if classes else "") + label
+
     body = []
     for i, row in enumerate(rows):
-        cells = "".join(f'<td{NUM if k in numeric else ""}>{cell}</td>'
-                        for k, cell in enumerate(row))
+        cells = "".join(f"<td{cell_attrs(k)}>{cell}</td>" for k, cell in enumerate(row))
         extra = f" {attrs[i]}" if attrs and attrs[i] else ""
         body.append(f"<tr{extra}>{cells}</tr>")
     cap = f"<caption>{esc(caption)}</caption>" if caption else ""
@@ -78,7 +85,28 @@ def png_data_uri(data: bytes) -> str:
     return "data:image/png;base64," + base64.b64encode(data).decode("ascii")
 
 
-CSS = """
+def zoomable_figure(name: str, data: bytes, alt: str, caption: str, back: str) -> str:
+    """A ``<figure id="full-<name>">`` of PNG bytes that opens at its full size.
+
+    The image is a link to its own figure; while the figure is the page's target it
+    is shown at its PNG's width [CSS px] in a box of its own that scrolls sideways,
+    with a link back to ``#<back>`` that fits it to the page again.  ``caption`` is
+    ready HTML."""
+    width, height = png_size(data, name)
+    target = esc(f"full-{name}")
+    size = f"{width} × {height} px"
+    back_link = f'<a class="zoom-out" href="#{esc(back)}">Fit to the page</a>'
+    return (f'<figure id="{target}" class="zoomable"><div class="zoom-top">{back_link}</div>'
+            '<div class="zoom-box">'
+            f'<a class="zoom" href="#{target}" title="open at full size ({size})">'
+            f'<img src="{png_data_uri(data)}" alt="{esc(alt)}" width="{width}" '
+            f'height="{height}" data-figure="{esc(name)}"></a></div>'
+            f"<figcaption>{caption} "
+            f'<a class="zoom-in" href="#{target}">Open at full size ({size})</a>{back_link}'
+            "</figcaption></figure>")
+
+
+_CSS = """
 :root { --fg: #1b1b1b; --muted: #555; --line: #d6d6d6; --head: #f3f3f3; --accent: #0072b2;
   --ok: #00684a; --ok-bg: #dff3ea; --bad: #a33b00; --bad-bg: #fde7da;
   --rec: #00507d; --rec-bg: #e1edf7; --pend: #555; --pend-bg: #ececec; }
@@ -107,10 +135,14 @@ th, td { padding: 0.3rem 0.5rem; border-bottom: 1px solid var(--line); text-alig
 th { background: var(--head); font-weight: 600; white-space: nowrap; }
 td.num, th.num { text-align: right; white-space: nowrap; font-variant-numeric: tabular-nums; }
 td:first-child { white-space: nowrap; }
-table.claims td:first-child { white-space: normal; overflow-wrap: anywhere; min-width: 8rem;
+table.claims td.c-claim { white-space: normal; overflow-wrap: anywhere; min-width: 8rem;
   max-width: 13rem; }
-table.claims td:nth-child(2) { min-width: 13rem; }
-table.claims td:last-child { min-width: 15rem; }
+table.claims td.c-statement { min-width: 13rem; }
+table.claims td.c-explanation { min-width: 15rem; }
+table.claims .holds { white-space: normal; }
+table.claims td.c-tolerance, .nowrap { white-space: nowrap; }
+.why { color: var(--muted); white-space: normal; font-size: 0.85rem; }
+td.num .why { display: block; min-width: 10rem; text-align: left; }
 tr.row-deviates td { background: #fff7f2; }
 .verdict { display: inline-block; padding: 0 0.45rem; border-radius: 0.7rem; font-weight: 600;
   font-size: 0.8rem; white-space: nowrap; border: 1px solid transparent; }
@@ -128,11 +160,58 @@ tr.row-deviates td { background: #fff7f2; }
 .our-reading { border-left: 4px solid var(--accent); padding-left: 0.7rem; }
 nav ol { padding-left: 1.3rem; margin: 0.3rem 0; }
 details summary { cursor: pointer; color: var(--accent); }
+.zoom-box { overflow-x: auto; -webkit-overflow-scrolling: touch; max-width: 100%; }
+a.zoom { display: block; cursor: zoom-in; }
+.zoom-in, .zoom-out { white-space: nowrap; }
+.zoom-out, .zoom-top { display: none; }
+figure.zoomable { scroll-margin-top: 0.5rem; }
+figure.zoomable:target { grid-column: 1 / -1; }
+figure.zoomable:target img { max-width: none; }
+figure.zoomable:target a.zoom { cursor: auto; }
+figure.zoomable:target .zoom-in { display: none; }
+figure.zoomable:target .zoom-out { display: inline; }
+figure.zoomable:target .zoom-top { display: block; margin-bottom: 0.3rem; }
+@media (max-width: @CARD_WIDTH) {
+  table.cards, table.cards tbody, table.cards caption { display: block; }
+  table.cards thead { display: none; }
+  table.cards tr { display: grid; grid-template-columns: repeat(6, minmax(0, 1fr));
+    grid-template-areas: "claim claim claim claim verdict verdict"
+      "paper paper paper reproduced reproduced reproduced"
+      "statement statement statement statement statement statement"
+      "difference difference difference tolerance tolerance tolerance"
+      "explanation explanation explanation explanation explanation explanation";
+    gap: 0.25rem 0.75rem; padding: 0.55rem 0.6rem; border-bottom: 1px solid var(--line); }
+  table.cards td { display: block; border: 0; padding: 0; min-width: 0; max-width: none;
+    white-space: normal; text-align: left; overflow-wrap: anywhere; }
+  table.cards td.c-claim { min-width: 0; max-width: none; font-weight: 600; }
+  table.cards td.c-statement, table.cards td.c-explanation { min-width: 0; }
+  table.cards td[data-label]::before { content: attr(data-label); display: block;
+    font-size: 0.72rem; color: var(--muted); font-weight: 400; }
+  table.cards td.c-claim::before, table.cards td.c-verdict::before { content: none; }
+  table.cards td:empty { display: none; }
+  table.cards td.c-claim { grid-area: claim; } table.cards td.c-verdict { grid-area: verdict;
+    justify-self: end; text-align: right; }
+  table.cards td.c-paper { grid-area: paper; } table.cards td.c-reproduced { grid-area: reproduced; }
+  table.cards td.c-statement { grid-area: statement; }
+  table.cards td.c-difference { grid-area: difference; }
+  table.cards td.c-tolerance { grid-area: tolerance; }
+  table.cards td.c-explanation { grid-area: explanation; }
+  td.num .why { min-width: 0; }
+  table.stacked, table.stacked tbody, table.stacked tr, table.stacked td { display: block; }
+  table.stacked thead, table.stacked td:empty { display: none; }
+  table.stacked tr { padding: 0.5rem 0.6rem; border-bottom: 1px solid var(--line); }
+  table.stacked td { border: 0; padding: 0.1rem 0; white-space: normal; overflow-wrap: anywhere; }
+  table.stacked td[data-label]::before { content: attr(data-label); display: block;
+    font-size: 0.72rem; color: var(--muted); } }
+table.reasons td.c-reason { min-width: 16rem; }
 @media (min-width: 48rem) { .two-columns { grid-template-columns: minmax(0, 1fr) minmax(0, 1fr); }
   nav ol { columns: 2; } }
 @media (min-width: 64rem) { .figure-block { grid-template-columns: minmax(0, 3fr) minmax(0, 2fr); } }
 @media print { .table-wrap { overflow: visible; } }
 """
+
+
+CSS = _CSS.replace("@CARD_WIDTH", CARD_WIDTH)
 
 
 def page(title: str, body: str) -> str:

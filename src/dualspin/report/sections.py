@@ -16,20 +16,22 @@ import xarray as xr
 
 from ..io import scalar_value
 from .. import config as cfg
-from ..figures.labels import FIELD_SYMBOLS, case_wind, symbol_tex, unit_text
+from ..figures.labels import FIELD_SYMBOLS, case_wind, symbol_tex
 from ..io.provenance import DOI, REFERENCE, git_commit, package_versions
 from ..model import FIELD_SPECS
+from .claims import CLAIM_HEADER, claim_table, explanation
 from .content import (FIGURE_INFO, HOPF_PROTOCOL, HOPF_RIGOROUS, SECTION_TITLES, VERDICT_TEXT,
                       FigureInfo, figure_info, section_key)
-from .inputs import DatasetEntry, ReportInputs, created_time
-from .markup import esc, num, png_data_uri, png_size, table, verdict_badge
+from .inputs import DatasetEntry, ReportInputs, created_time, units_of
+from .markup import esc, table, verdict_badge, zoomable_figure
+from .reasons import reason_for, recorded_reasons
+from .units import num, plain_text, unit_label, with_unit
 
 __all__ = ["header", "contents", "reproduction", "figures", "hopf", "parameters",
-           "calibration", "provenance", "solver_failures", "VERDICTS"]
+           "calibration", "provenance", "solver_failures", "not_computed", "explanation",
+           "claim_table", "CLAIM_HEADER", "VERDICTS"]
 
 VERDICTS = ("reproduced", "deviates", "recorded", "pending")
-CLAIM_HEADER = ("claim", "what the paper says", "paper", "reproduced", "unit", "difference",
-                "tolerance", "verdict", "explanation")
 NOT_IN_PAPER = "Computed by the pipeline, not claims of the paper"
 SECTIONS = (("reproduction", "Reproduction table"), ("figures", "Figures"),
             ("hopf", "The Hopf question: rigorous analysis and the paper's protocol"),
@@ -44,15 +46,6 @@ def _plain_symbol(text: str) -> str:
     return re.sub(r"_\{([^}]*)\}", r"_\1", text)
 
 
-def _unit(units: str) -> str:
-    return unit_text(units) if units else ""
-
-
-def _with_unit(value: str, units: str) -> str:
-    unit = _unit(units)
-    return f"{value} {unit}" if unit and value != "—" else value
-
-
 def _section(index: int, parts: list[str]) -> str:
     """``<section id=key>`` with the heading of :data:`SECTIONS` [index] around ``parts``."""
     key, title = SECTIONS[index]
@@ -61,8 +54,20 @@ def _section(index: int, parts: list[str]) -> str:
 
 def _deg(value, digits: int = 4) -> str:
     """An angle as ``25.6°``, or ``—`` if missing."""
-    text = num(value, digits)
-    return text if text == "—" else f"{text}°"
+    return with_unit(num(value, digits), "deg")
+
+
+def _value(ds: xr.Dataset, name: str, digits: int = 4, index: dict | None = None) -> str:
+    """Value ``name`` of an output with its unit (text), or, where it is NaN, "no value"
+    with the reason the output records for it."""
+    if name not in ds.variables:
+        return "—"
+    var = ds[name].isel({d: i for d, i in (index or {}).items() if d in ds[name].dims})
+    value = float(np.asarray(var.values, float).ravel()[0]) if var.size == 1 else math.nan
+    if math.isfinite(value):
+        return with_unit(num(value, digits), units_of(ds, name))
+    why = reason_for(ds, name, index)
+    return f"no value: {why}" if why else "no value"
 
 
 def _notice(text: str) -> str:
@@ -104,53 +109,6 @@ def contents() -> str:
 
 # ----------------------------------------------------------------- reproduction table
 
-def explanation(row: pd.Series) -> str:
-    """The sentence shown beside a claim: its note, led by what a deviation means."""
-    note = str(row.get("note", "") or "").strip()
-    verdict = str(row.get("verdict", ""))
-    expect = str(row.get("expect", ""))
-    if verdict == "deviates":
-        lead = {"deviate": "Expected to deviate.",
-                "reproduce": "Unexpected: this claim should reproduce, and CI fails on it."
-                }.get(expect, "Deviates.")
-        return f"{lead} {note or 'No explanation recorded.'}"
-    if verdict == "pending":
-        return note or "No configured study computes this claim."
-    if verdict == "reproduced" and expect == "deviate":
-        return f"Expected to deviate, but within the tolerance here. {note}".strip()
-    return note
-
-
-def _difference(row: pd.Series) -> str:
-    diff = num(row.get("abs_diff"), 3, signed=True)
-    rel = row.get("rel_diff")
-    if diff != "—" and rel is not None and np.isfinite(rel):
-        diff += f" ({100 * rel:+.2g} %)"
-    return diff
-
-
-def claim_table(rows: pd.DataFrame, caption: str = "") -> str:
-    """The claims of ``rows`` as a table, one ``<tr data-claim>`` per claim."""
-    cells, attrs = [], []
-    for _, row in rows.iterrows():
-        cells.append([
-            f"<code>{esc(row['claim'])}</code>",
-            esc(row.get("statement", "")),
-            num(row.get("paper"), 6),
-            num(row.get("reproduced"), 5),
-            esc(_unit(str(row.get("unit", "")))),
-            _difference(row),
-            esc(row.get("tolerance", "")),
-            verdict_badge(row.get("verdict", "")),
-            esc(explanation(row)),
-        ])
-        verdict = re.sub(r"[^a-z]", "", str(row.get("verdict", "")).lower())
-        attrs.append(f'data-claim="{esc(row["claim"])}" data-verdict="{esc(verdict)}" '
-                     f'class="row-{esc(verdict or "none")}"')
-    return table(CLAIM_HEADER, cells, numeric=(2, 3, 5), row_attrs=attrs, caption=caption,
-                 css="claims")
-
-
 def _section_number(section: str) -> str:
     number = section.split(" ", 1)[0] if section else ""
     return number if re.fullmatch(r"\d+(\.\d+)*", number) else ""
@@ -168,7 +126,10 @@ def reproduction(inputs: ReportInputs) -> str:
     parts = [
              "<p>Every claim of the paper beside what the pipeline computed "
              "(<code>results/reproduction.csv</code>). Difference = reproduced − paper, "
-             "relative difference in brackets. Tables scroll sideways on narrow screens.</p>"]
+             "relative difference in brackets. Where the paper states only a direction, its "
+             "value reads negative or positive; where it states a property, the reproduced "
+             "value reads as what holds, yes or no. On narrow screens each claim is a card, "
+             "its verdict and both values at the top.</p>"]
     for number in order:
         title = SECTION_TITLES.get(number, f"§{number}") if number else NOT_IN_PAPER
         rows = t.iloc[groups[number]]
@@ -177,7 +138,32 @@ def reproduction(inputs: ReportInputs) -> str:
         parts.append(f'<h3 id="claims-{esc(number or "other")}">{esc(title)}</h3>'
                      f'<p class="muted">{len(rows)} claims: {esc(tally)}</p>')
         parts.append(claim_table(rows))
+    parts.append(not_computed(inputs))
     return _section(0, parts)
+
+
+def not_computed(inputs: ReportInputs) -> str:
+    """Every reason the study outputs record for a value they hold as NaN (their
+    ``*_reason`` variables and ``reason`` attributes), one row per output and text."""
+    rows = []
+    for entry in inputs.datasets:
+        for reason in recorded_reasons(entry):
+            where = reason.where + (f" ({reason.count} values)" if reason.count > 1 else "")
+            rows.append([f"<code>{esc(entry.study)}/{esc(entry.case)}</code>",
+                         esc(reason.what), esc(where), esc(reason.text)])
+    head = '<h3 id="not-computed">Values the studies could not compute</h3>'
+    if not inputs.datasets:
+        return head + "<p>No study outputs were given to the report.</p>"
+    if not rows:
+        return head + ("<p>No study output records a reason for a missing value: none has "
+                       "a non-empty <code>*_reason</code> variable or a <code>reason</code> "
+                       "attribute. A claim without a reproduced value says why in the "
+                       "table.</p>")
+    return (head + "<p>A value the model cannot give (an equilibrium Newton's method does not "
+            "reach, a branch lost at a fold, a threshold whose search failed) is kept as NaN "
+            "with the reason in words; these are the reasons the outputs record.</p>"
+            + table(("output", "what", "where", "reason"), rows, css="reasons stacked",
+                    columns=("output", "what", "where", "reason")))
 
 
 # ----------------------------------------------------------------- figures
@@ -202,7 +188,7 @@ def _sequence_findings(entry: DatasetEntry) -> str:
     parameter = str(ds.attrs.get("parameter", ""))
     symbol = _plain_symbol(symbol_tex(str(ds.attrs.get("parameter_symbol", "")))
                            or FIELD_SYMBOLS.get(parameter, (parameter,))[0])
-    units = str(ds["value"].attrs.get("units", "")) if "value" in ds.variables else ""
+    units = units_of(ds, "value")
     values = ds["value"].values.astype(float) if "value" in ds.variables else np.zeros(0)
     meanings = str(ds["status"].attrs.get("flag_meanings", "settled oscillating diverged")).split() \
         if "status" in ds.variables else []
@@ -215,11 +201,11 @@ def _sequence_findings(entry: DatasetEntry) -> str:
         start = np.atleast_1d(ds.get("transition_from", xr.DataArray(np.full(lower.size, -1))).values)
         end = np.atleast_1d(ds.get("transition_to", xr.DataArray(np.full(lower.size, -1))).values)
         changes = [f"{name(a)} → {name(b)} between {symbol} = {num(lo, 5)} and "
-                   f"{_with_unit(num(hi, 5), units)}" for lo, hi, a, b in zip(lower, upper, start, end)]
+                   f"{with_unit(num(hi, 5), units)}" for lo, hi, a, b in zip(lower, upper, start, end)]
         text += "; ".join(changes)
     elif values.size:
         text += (f"no change of class for {symbol} from {num(values.min(), 4)} to "
-                 f"{_with_unit(num(values.max(), 4), units)}")
+                 f"{with_unit(num(values.max(), 4), units)}")
     else:
         text += "no values"
     if "status" in ds.variables and values.size:
@@ -237,27 +223,32 @@ def _threshold_findings(entry: DatasetEntry) -> list[str]:
     """One sentence per threshold variant: the critical value, its bracket and spread."""
     ds = entry.ds
     out = []
-    units = str(ds["critical"].attrs.get("units", ""))
     for i in range(ds.sizes.get("variant", 0)):
         label = str(ds["variant_label"].values[i]) if "variant_label" in ds.variables else f"variant {i}"
         swept = str(ds["swept"].values[i]) if "swept" in ds.variables else ""
         symbol = _plain_symbol(FIELD_SYMBOLS.get(swept, (swept,))[0]) or "critical value"
-        text = (f"{label}: critical {symbol} = "
-                f"{_with_unit(num(ds['critical'].values[i], 5), units)}")
+        critical = _value(ds, "critical", 5, {"variant": i})
+        if critical.startswith("no value"):
+            why = reason_for(ds, "critical", {"variant": i})
+            text = f"{label}: critical {symbol} not found" + (f": {why}" if why else "")
+        else:
+            text = f"{label}: critical {symbol} = {critical}"
         if "critical_lower" in ds.variables and "critical_upper" in ds.variables:
             text += (f" (bracket {num(ds['critical_lower'].values[i], 5)} – "
                      f"{num(ds['critical_upper'].values[i], 5)}")
             if "end_time" in ds.variables:
                 text += f", end time {num(ds['end_time'].values[i], 4)} s"
             text += ")"
-        if "critical_reason" in ds.variables and str(ds["critical_reason"].values[i]):
-            text += f"; not found: {ds['critical_reason'].values[i]}"
         if "critical_by_sign" in ds.variables:
             signs = np.asarray(ds["critical_by_sign"].isel(variant=i).values, float)
-            signs = signs[np.isfinite(signs)]
-            if signs.size:
-                text += (f"; over the {signs.size} sign patterns of the initial state "
-                         f"{num(signs.min(), 5)} – {num(signs.max(), 5)}")
+            found = signs[np.isfinite(signs)]
+            if found.size:
+                text += (f"; over the {found.size} sign patterns of the initial state "
+                         f"{num(found.min(), 5)} – {num(found.max(), 5)}")
+            if found.size < signs.size:
+                why = reason_for(ds, "critical_by_sign", {"variant": i})
+                text += (f"; {signs.size - found.size} of {signs.size} sign patterns without a "
+                         "value" + (f": {why}" if why else ""))
         out.append(text + ".")
     return out
 
@@ -265,7 +256,7 @@ def _threshold_findings(entry: DatasetEntry) -> list[str]:
 def _critical_findings(entry: DatasetEntry) -> str:
     ds = entry.ds
     dc, dm = scalar_value(ds, "delta_c"), scalar_value(ds, "delta_m")
-    text = f"{entry.case}: δc = {_deg(dc)}, δm = {_deg(dm)}"
+    text = f"{entry.case}: δc = {_value(ds, 'delta_c')}, δm = {_deg(dm)}"
     if math.isfinite(dc) and math.isfinite(dm) and dc:
         text += f" (δm/δc = {dm / dc:.3f})"
     t_div = scalar_value(ds, "t_diverged")
@@ -275,11 +266,17 @@ def _critical_findings(entry: DatasetEntry) -> str:
             int(np.asarray(ds["status"].values).ravel()[0]):
         text += (f"; the solver could not finish the run (stopped at t = "
                  f"{num(scalar_value(ds, 't_stop'), 3)} s)")
+    elif not math.isfinite(dm) and reason_for(ds, "delta_m"):
+        text += f" ({reason_for(ds, 'delta_m')})"
     near_c, near_m = scalar_value(ds, "near_delta_c"), scalar_value(ds, "near_delta_m")
     if math.isfinite(near_c) or math.isfinite(near_m):
         text += (f"; just below this model's own threshold (m_z2 = "
                  f"{num(scalar_value(ds, 'near_cm_alpha3'), 5)}): δc = {_deg(near_c)}, "
                  f"δm = {_deg(near_m)}")
+    elif "near_delta_m" in ds.variables or "threshold_reason" in ds.variables:
+        why = reason_for(ds, "near_delta_m") or reason_for(ds, "near_cm_alpha3")
+        if why:
+            text += f"; no run just below this model's own threshold: {why}"
     return text + "."
 
 
@@ -361,19 +358,13 @@ def _reading(rows: pd.DataFrame, findings: list[str]) -> str:
         text = f"<p><strong>Our reading.</strong> {len(rows)} claims: {esc(tally)}."
         deviating = rows[rows["verdict"] == "deviates"]
         for _, row in deviating.iterrows():
-            text += f" <code>{esc(row['claim'])}</code>: {esc(explanation(row))}"
+            text += f" <code>{esc(row['claim'])}</code>: {esc(plain_text(explanation(row)))}"
         text += "</p>"
     else:
         text = "<p><strong>Our reading.</strong> No claim of the table refers to this figure.</p>"
     if findings:
-        text += "<ul>" + "".join(f"<li>{esc(s)}</li>" for s in findings) + "</ul>"
+        text += "<ul>" + "".join(f"<li>{esc(plain_text(s))}</li>" for s in findings) + "</ul>"
     return text
-
-
-def _image(name: str, data: bytes, alt: str) -> str:
-    width, height = png_size(data, name)
-    return (f'<img src="{png_data_uri(data)}" alt="{esc(alt)}" width="{width}" '
-            f'height="{height}" data-figure="{esc(name)}">')
 
 
 def figures(inputs: ReportInputs) -> str:
@@ -381,7 +372,8 @@ def figures(inputs: ReportInputs) -> str:
     parts = [
              "<p>Every figure is drawn by the pipeline from its own NetCDF outputs. Beside each: "
              "what the paper says about it, and our reading, with the claims of the table that "
-             "refer to it.</p>"]
+             "refer to it. A figure opens at its full size when clicked, and scrolls sideways "
+             "where the screen is narrower.</p>"]
     tally = solver_failures(inputs)
     if tally:
         parts.append(f'<p id="solver-failures">{esc(tally)}</p>')
@@ -395,8 +387,9 @@ def figures(inputs: ReportInputs) -> str:
                  if info.paper else "")
         parts.append(
             f'<section id="fig-{esc(name)}"><h3>{esc(info.title)}</h3>'
-            f'<div class="figure-block"><figure>{_image(name, inputs.figures[name], info.title)}'
-            f"<figcaption>{esc(info.shows)}</figcaption></figure>"
+            '<div class="figure-block">'
+            + zoomable_figure(name, inputs.figures[name], info.title, esc(info.shows),
+                              back=f"fig-{name}") +
             f'<div>{paper}<div class="our-reading">{_reading(rows, _figure_findings(info, inputs))}'
             f"</div></div></div>")
         if len(rows):
@@ -413,9 +406,10 @@ def figures(inputs: ReportInputs) -> str:
 # ----------------------------------------------------------------- Hopf
 
 def _case_label(entry: DatasetEntry) -> str:
-    """``fp1_rho_wy20 (w_y2 = 20 m/s)``: the case and its wind."""
+    """``fp1_rho_wy20 (w_y2 = 20 m s⁻¹)``: the case and its wind."""
     wy2, wz2 = case_wind({**entry.ds.attrs, "case": entry.case})
-    wind = ", ".join(f"{name} = {v:g} m/s" for name, v in (("w_y2", wy2), ("w_z2", wz2)) if v)
+    wind = ", ".join(with_unit(f"{name} = {num(v, 6)}", "m s-1")
+                     for name, v in (("w_y2", wy2), ("w_z2", wz2)) if v)
     return f"{entry.case} ({wind or 'no wind'})"
 
 
@@ -429,7 +423,7 @@ def _hopf_sentences(entry: DatasetEntry) -> list[str]:
     out = []
     if math.isfinite(rho):
         text = (f"{label}: a pair of eigenvalues of the equilibrium crosses the imaginary axis at "
-                f"ρ = {num(rho, 4)} kg/m³, frequency {num(omega, 4)} rad/s")
+                f"ρ = {_value(ds, 'hopf_density')}, frequency {_value(ds, 'hopf_frequency')}")
         if math.isfinite(l1):
             text += f"; first Lyapunov coefficient l1 = {num(l1, 3)}"
         if kind:
@@ -441,9 +435,12 @@ def _hopf_sentences(entry: DatasetEntry) -> list[str]:
         out.append(text + ".")
     elif "density" in ds.variables:
         rhos = ds["density"].values.astype(float)
-        span = (f" for ρ from {num(np.nanmin(rhos), 3)} to {num(np.nanmax(rhos), 3)} kg/m³"
+        span = (f" for ρ from {num(np.nanmin(rhos), 3)} to "
+                f"{with_unit(num(np.nanmax(rhos), 3), units_of(ds, 'density'))}"
                 if rhos.size else "")
-        out.append(f"{label}: no eigenvalue pair of the equilibrium crosses the imaginary axis"
+        why = reason_for(ds, "hopf_density")
+        out.append(f"{label}: no Hopf point{span}: {why}." if why else
+                   f"{label}: no eigenvalue pair of the equilibrium crosses the imaginary axis"
                    f"{span}; there is no Hopf point in that range.")
     if "cycle_amplitude" in ds.variables and ds["cycle_amplitude"].size:
         stable = int((np.asarray(ds["cycle_stable"].values) == 1).sum()) \
@@ -459,7 +456,7 @@ def _hopf_sentences(entry: DatasetEntry) -> list[str]:
         portrait = ds.attrs.get("portrait_density", "")
         end = float(np.nanmax(ds["long_time"].values)) if "long_time" in ds.variables \
             and ds["long_time"].size else math.nan
-        text = (f"{label}: at ρ = {num(portrait, 3)} kg/m³ the half-range of δ1 is "
+        text = (f"{label}: at ρ = {with_unit(num(portrait, 3), 'kg m-3')} the half-range of δ1 is "
                 f"{_deg(protocol, 3)} in the paper's 7-s window after its transient and "
                 f"{_deg(long, 3)} at the end of the {num(end, 4)}-s run")
         if math.isfinite(protocol) and math.isfinite(long) and protocol > 0:
@@ -472,21 +469,39 @@ def _hopf_sentences(entry: DatasetEntry) -> list[str]:
     return out
 
 
+def _cell(ds: xr.Dataset, name: str, digits: int) -> str:
+    """A number of an output for a table cell (HTML), without its unit; where it is NaN,
+    "no value" and the reason the output records."""
+    value = scalar_value(ds, name) if name in ds.variables else math.nan
+    if math.isfinite(value):
+        return esc(num(value, digits))
+    why = reason_for(ds, name)
+    return f'<span class="why">no value{esc(": " + why if why else "")}</span>'
+
+
 def _hopf_table(entries: list[DatasetEntry]) -> str:
-    header = ("case", "Hopf point ρ [kg/m³]", "frequency [rad/s]", "l1", "kind",
-              "periodic orbits (stable)", "folds", "half-range, 7-s window [deg]",
-              "half-range, long run [deg]")
+    first = entries[0].ds
+
+    def unit(name: str, default: str) -> str:
+        return f" [{unit_label(units_of(first, name) or default)}]"
+
+    header = ("case", "Hopf point ρ" + unit("hopf_density", "kg m-3"),
+              "frequency" + unit("hopf_frequency", "rad s-1"), "l1", "kind",
+              "periodic orbits (stable)", "folds",
+              "half-range, 7-s window" + unit("amplitude_protocol", "deg"),
+              "half-range, long run" + unit("amplitude_long", "deg"))
     rows = []
     for entry in entries:
         ds = entry.ds
         n = ds["cycle_amplitude"].size if "cycle_amplitude" in ds.variables else 0
         stable = int((np.asarray(ds["cycle_stable"].values) == 1).sum()) \
             if "cycle_stable" in ds.variables else 0
-        rows.append([esc(_case_label(entry)), num(scalar_value(ds, "hopf_density"), 4),
-                     num(scalar_value(ds, "hopf_frequency"), 4), num(scalar_value(ds, "first_lyapunov"), 3),
-                     esc(ds.attrs.get("criticality", "") or "—"), f"{n} ({stable})",
-                     str(ds.sizes.get("fold", 0)), num(scalar_value(ds, "amplitude_protocol"), 3),
-                     num(scalar_value(ds, "amplitude_long"), 3)])
+        kind = str(ds.attrs.get("criticality", "") or "").strip()
+        rows.append([esc(_case_label(entry)), _cell(ds, "hopf_density", 4),
+                     _cell(ds, "hopf_frequency", 4), _cell(ds, "first_lyapunov", 3),
+                     esc(kind) if kind else _cell(ds, "criticality", 1), f"{n} ({stable})",
+                     str(ds.sizes.get("fold", 0)), _cell(ds, "amplitude_protocol", 3),
+                     _cell(ds, "amplitude_long", 3)])
     return table(header, rows, numeric=(1, 2, 3, 5, 6, 7, 8))
 
 
@@ -500,11 +515,12 @@ def hopf(inputs: ReportInputs) -> str:
              f"<div><h3>The rigorous analysis</h3><p>{esc(HOPF_RIGOROUS)}</p></div></div>"]
     if entries:
         parts.append("<h3>What the analysis finds</h3><ul>" + "".join(
-            f"<li>{esc(s)}</li>" for entry in entries for s in _hopf_sentences(entry)) + "</ul>")
+            f"<li>{esc(plain_text(s))}</li>" for entry in entries for s in _hopf_sentences(entry))
+            + "</ul>")
         parts.append(_hopf_table(entries))
         parts.append("<p>" + esc(
             "l1 is Kuznetsov's first Lyapunov coefficient with the critical eigenvector q of "
-            "the Jacobian (A q = iω q) in the state units (rad, rad, rad/s, rad/s) scaled to "
+            "the Jacobian (A q = iω q) in the state units (rad, rad, rad s⁻¹, rad s⁻¹) scaled to "
             "⟨q, q⟩ = q̄ᵀq = 1 with Re q ⊥ Im q and the adjoint p (Aᵀp = −iω p) to ⟨p, q⟩ = 1; "
             "its magnitude scales with |q|² and so depends on that choice, its sign, which "
             "decides the kind of bifurcation, does not.") + "</p>")
@@ -528,10 +544,10 @@ def _entry_cells(name: str, entry) -> list[str]:
     if not isinstance(entry, dict):
         return [f"<code>{esc(name)}</code>", esc(_quantity(name)), esc(entry), "", "", ""]
     provenance = str(entry.get("provenance", ""))
-    return [f"<code>{esc(name)}</code>", esc(_quantity(name)), num(entry.get("value"), 6),
-            esc(entry.get("unit", "")),
+    return [f"<code>{esc(name)}</code>", esc(_quantity(name)), esc(num(entry.get("value"), 6)),
+            esc(unit_label(str(entry.get("unit", "")))),
             f'<span class="provenance provenance-{esc(provenance)}">{esc(provenance)}</span>',
-            esc(entry.get("source", ""))]
+            esc(plain_text(entry.get("source", "")))]
 
 
 def parameters(inputs: ReportInputs) -> str:
@@ -577,11 +593,11 @@ def _calibration_one(entry: DatasetEntry) -> str:
         names = _strings(ds, "parameter")
         units = _strings(ds, "parameter_unit") or [""] * len(names)
         rows = [[f"<code>{esc(n)}</code>", esc(_quantity(n)),
-                 num(ds["fitted"].values[i], 6),
-                 num(ds["configured"].values[i], 6) if "configured" in ds.variables else "—",
-                 num(ds["refit_sd"].values[i], 3) if "refit_sd" in ds.variables else "—",
-                 num(ds["refit_half_range"].values[i], 3) if "refit_half_range" in ds.variables else "—",
-                 esc(units[i])] for i, n in enumerate(names)]
+                 _cell(ds.isel(parameter=i), "fitted", 6),
+                 _cell(ds.isel(parameter=i), "configured", 6),
+                 _cell(ds.isel(parameter=i), "refit_sd", 3),
+                 _cell(ds.isel(parameter=i), "refit_half_range", 3),
+                 esc(unit_label(units[i]))] for i, n in enumerate(names)]
         parts.append(table(("parameter", "quantity", "least squares", "configured",
                             "refit sd", "refit half-range", "unit"), rows, numeric=(2, 3, 4, 5),
                            caption="fitted parameters; spread from refits on tables perturbed "
@@ -598,16 +614,16 @@ def _calibration_one(entry: DatasetEntry) -> str:
         resid = np.asarray(ds["residual"].values, float)
         fitted = resid[np.asarray(used).astype(int) == 1]
         rms = float(np.sqrt(np.mean(fitted ** 2))) if fitted.size else math.nan
-        parts.append(f"<p>Residuals (model − Table 3, real parts in 1/s, imaginary parts in "
-                     f"rad/s): root mean square over the fitted entries {esc(num(rms, 3))}, "
+        parts.append(f"<p>Residuals (model − Table 3, real parts in {unit_label('s-1')}, "
+                     f"imaginary parts in {unit_label('rad s-1')}): root mean square over the fitted entries {esc(num(rms, 3))}, "
                      f"largest |residual| {esc(num(np.nanmax(np.abs(fitted)) if fitted.size else math.nan, 3))}.</p>")
         parts.append(table(("Table 3 entry", "paper", "model", "residual", "used in fit"), rows,
                            numeric=(1, 2, 3)))
     if "check_value" in ds.variables:
         checks = _strings(ds, "check")
-        rows = [[f"<code>{esc(c)}</code>", num(ds["check_value"].values[i], 6),
-                 num(ds["check_configured"].values[i], 6) if "check_configured" in ds.variables else "—",
-                 num(ds["check_refit_sd"].values[i], 3) if "check_refit_sd" in ds.variables else "—"]
+        rows = [[f"<code>{esc(c)}</code>", _cell(ds.isel(check=i), "check_value", 6),
+                 _cell(ds.isel(check=i), "check_configured", 6),
+                 _cell(ds.isel(check=i), "check_refit_sd", 3)]
                 for i, c in enumerate(checks)]
         parts.append(table(("freed parameter", "free-fit value", "configured", "refit sd"), rows,
                            numeric=(1, 2, 3),
