@@ -92,8 +92,8 @@ def test_registry_names_every_figure():
 
 
 @pytest.mark.parametrize("units, text", [("kg m-3", "kg/m³"), ("m s-1", "m/s"), ("s-1", "1/s"),
-                                         ("rad-3", "rad⁻³"), ("deg", "deg"), ("1", ""),
-                                         ("deg/(m s-1)", "deg/(m/s)")])
+                                         ("rad-3", "rad⁻³"), ("deg", "°"), ("1", ""),
+                                         ("deg/(m s-1)", "°/(m/s)")])
 def test_unit_text(units, text):
     assert unit_text(units) == text
 
@@ -164,7 +164,7 @@ def test_fig9_sequence_without_any_transition(tmp_path, drawn):
     (ax,) = visible_axes(drawn[0])
     assert "no change of class over the sweep" in ax.get_legend_handles_labels()[1]
     assert ax.get_xlabel() == "vertical wind speed $w_{y2}$ [m/s]"
-    assert ax.get_ylabel() == r"sampled pitch angle of attack $\delta_1$ [deg]"
+    assert ax.get_ylabel() == r"sampled pitch angle of attack $\delta_1$ [°]"
 
 
 # ----------------------------------------------------------------- Fig. 10, 11

@@ -237,7 +237,7 @@ def test_sequence_study_finds_the_divergence_edge_of_its_threshold(config):
              "unit": "rad-3"}
     s = _slice(config, "projection_sequence", "fp2_mz2_wy60", spec={"sweep": sweep})
     ds = projection_sequence_study(s)
-    assert ds["projection"].attrs["units"] == "deg"
+    assert ds["projection"].attrs["units"] == "degree"
     edge = ds.sel(claim="thr.mz2.wy60.sequence")["claim_value"].item()
     # 1e-6 rad short of the bound: at 90° eq. 17 is singular, so a runaway motion stalls
     # on the bound instead of crossing it (docs/protocols.md); stopping just short makes

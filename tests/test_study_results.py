@@ -179,7 +179,8 @@ def test_eigenvalues_without_an_equilibrium_are_nan_with_the_reason(tiny, tmp_pa
     reason = str(ds["equilibrium_reason"].values)
     assert reason.startswith("no equilibrium from the guess [0.0, 0.0, 0.0, 0.0]: ")
     assert reason.endswith(SINGULAR)
-    for name in ("equilibrium", "eig_real", "eig_imag", "mode_damping", "mode_frequency"):
+    for name in ("equilibrium_angle", "equilibrium_rate", "eig_real", "eig_imag", "mode_damping",
+                 "mode_frequency"):
         assert np.all(np.isnan(ds[name].values)), name
         assert ds[name].shape == found[name].shape
     assert str(ds["classification"].values) == "not found"

@@ -7,6 +7,10 @@ raises :class:`~dualspin.io.InputError` naming the file when it is missing, empt
 not CSV, lacks a column its reader needs, has a non-number in a numeric column or
 lists a claim twice.
 
+A claim computed in another unit than the paper data file's is refused; units are
+compared whatever their spelling (``deg`` in the paper file is ``degree`` in the outputs,
+which use UDUNITS names: :func:`same_unit`).
+
 Verdicts:
 
 * ``reproduced`` / ``deviates`` — a numeric claim within / outside its tolerance, a
@@ -19,6 +23,7 @@ Verdicts:
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Iterable
 
 import numpy as np
@@ -29,8 +34,8 @@ from .io import InputError, require_variables, source_of
 from .paper import paper_claims
 
 __all__ = ["collect_claims", "reproduction_table", "failed_claims", "reference_failures",
-           "read_table", "COLUMNS", "TEXT_COLUMNS", "NUMBER_COLUMNS", "CHECK_COLUMNS",
-           "CLAIM_VARIABLES"]
+           "read_table", "same_unit", "udunits_spelling", "COLUMNS", "TEXT_COLUMNS",
+           "NUMBER_COLUMNS", "CHECK_COLUMNS", "CLAIM_VARIABLES"]
 
 COLUMNS = ["claim", "paper", "reproduced", "unit", "abs_diff", "rel_diff", "tolerance",
            "verdict", "note", "expect", "statement"]
@@ -44,10 +49,15 @@ CLAIM_VARIABLES = ("claim_value", "claim_unit", "claim_pass", "claim_note")
 
 
 def collect_claims(datasets: Iterable[xr.Dataset]) -> pd.DataFrame:
-    """Concatenate the ``claim_*`` variables of the study Datasets (indexed by claim id)."""
+    """Concatenate the ``claim_*`` variables of the study Datasets (indexed by claim id).
+
+    The claim ids are the labels ``claim``: the dimension of a Dataset as the studies
+    and :func:`~dualspin.io.read_dataset` give it, or the auxiliary coordinate over
+    ``claim_index`` of a file opened otherwise (the layout on disk).  Each claim is in
+    its own unit, ``claim_unit``."""
     frames = []
     for ds in datasets:
-        if "claim" not in ds.dims:
+        if "claim" not in ds.variables:
             continue
         require_variables(ds, CLAIM_VARIABLES, "the reproduction table")
         frames.append(pd.DataFrame({
@@ -68,6 +78,24 @@ def collect_claims(datasets: Iterable[xr.Dataset]) -> pd.DataFrame:
                           for c, g in dup.groupby("claim", sort=False))
         raise InputError(f"claims computed by more than one study output: {where}")
     return df.set_index("claim")
+
+
+#: Spellings of a unit in the paper data file (and in outputs written before the outputs
+#: took UDUNITS names), by their UDUNITS name: ``deg`` is not a UDUNITS unit, ``degree`` is.
+_SPELLINGS = {"deg": "degree", "degrees": "degree"}
+_WORD = re.compile(r"[A-Za-z_]+")
+
+
+def udunits_spelling(unit) -> str:
+    """A unit string with every word in its UDUNITS spelling: ``deg/(m s-1)`` ->
+    ``degree/(m s-1)``; spaces around it dropped."""
+    return _WORD.sub(lambda m: _SPELLINGS.get(m[0], m[0]), str(unit).strip())
+
+
+def same_unit(a, b) -> bool:
+    """Whether two unit strings name the same unit, whatever spelling each uses
+    (``deg`` and ``degree``, see :func:`udunits_spelling`)."""
+    return udunits_spelling(a) == udunits_spelling(b)
 
 
 def _tolerance_text(value: float, kind: str, unit: str) -> str:
@@ -105,7 +133,7 @@ def reproduction_table(claims: pd.DataFrame, paper: pd.DataFrame | None = None) 
 
     clash = [f"{c} ({claims.loc[c, 'unit']!r} computed{origin(c)}, {paper.loc[c, 'unit']!r} "
              "in the paper file)"
-             for c in shared if str(claims.loc[c, "unit"]) != str(paper.loc[c, "unit"])]
+             for c in shared if not same_unit(claims.loc[c, "unit"], paper.loc[c, "unit"])]
     if clash:
         raise InputError("claims computed in another unit than the paper's: " + "; ".join(clash))
     ids = list(paper.index) + [c for c in claims.index if c not in paper.index]

@@ -1,8 +1,8 @@
 """Axis and legend text shared by the bifurcation figures: symbols, units, numbers.
 
 Datasets name quantities by field (``cm_alpha3``), symbol (``m_z2``) and CF unit
-strings (``kg m-3``); figures show them as mathtext symbols (``$m_{z2}$``) and
-readable units (``kg/m³``, ``rad⁻³``).  The paper's own values, for marks beside the
+strings (``kg m-3``, ``degree``); figures show them as mathtext symbols (``$m_{z2}$``)
+and readable units (``kg/m³``, ``rad⁻³``, ``°``).  The paper's own values, for marks beside the
 reproduced ones, come from the paper data file by claim id.
 """
 
@@ -21,6 +21,8 @@ _SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 _GREEK = {"ρ": r"\rho", "δ": r"\delta", "ω": r"\omega", "η": r"\eta", "ζ": r"\zeta",
           "λ": r"\lambda", "μ": r"\mu", "α": r"\alpha"}
 _TOKEN = re.compile(r"^([A-Za-z]+)(-?\d+)?$")
+#: Units shown by a sign: the degree, by its UDUNITS name and the paper's ``deg``.
+_SIGNS = {"degree": "°", "deg": "°"}
 
 #: State component -> (what it is, its mathtext symbol).
 COMPONENT_NAMES = {
@@ -34,7 +36,8 @@ COMPONENT_NAMES = {
 
 def unit_text(units: str | None) -> str:
     """A CF unit string as display text: ``kg m-3`` -> ``kg/m³``, ``s-1`` -> ``1/s``,
-    ``rad-3`` -> ``rad⁻³``; ``1`` or empty -> ``""``.  Unknown forms come back unchanged."""
+    ``rad-3`` -> ``rad⁻³``, ``degree`` (or ``deg``) -> ``°``, ``degree/(m s-1)`` ->
+    ``°/(m/s)``; ``1`` or empty -> ``""``.  Unknown forms come back unchanged."""
     units = (units or "").strip()
     if units in ("", "1"):
         return ""
@@ -44,7 +47,7 @@ def unit_text(units: str | None) -> str:
     matches = [_TOKEN.match(t) for t in units.split()]
     if not all(matches):
         return units
-    powers = [(m[1], int(m[2]) if m[2] else 1) for m in matches]
+    powers = [(_SIGNS.get(m[1], m[1]), int(m[2]) if m[2] else 1) for m in matches]
 
     def power(base: str, exponent: int) -> str:
         return base if exponent == 1 else base + str(exponent).translate(_SUPERSCRIPT)

@@ -19,8 +19,8 @@ The files follow the CF conventions, version 1.8 (``Conventions = "CF-1.8"``), a
   reads back as it was written;
 * no coordinate has a ``_FillValue`` (CF §2.5.1: coordinates have no missing values);
 * CF-1.8 knows no 64-bit integers (CF §2.2): integer variables are written as 32-bit
-  integers, and a value outside that range is refused with the variable's name
-  (integer attributes likewise).
+  integers, and a value outside that range is refused with the variable's name;
+  integer attributes become 32-bit ones where they fit.
 
 Units are the studies' business: UDUNITS strings (``degree``, ``rad s-1``, ``kg m-3``),
 time axes with ``standard_name = "time"`` and a reference time

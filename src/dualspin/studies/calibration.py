@@ -39,7 +39,7 @@ from .. import config as cfg
 from ..engine import NewtonError, newton_equilibrium, oscillation_modes, sorted_eigenvalues
 from ..model import FIELD_SPECS, ParameterError
 from ..paper import paper_claims
-from .common import ClaimSet, reason_variable, rocket_system
+from .common import ClaimSet, per_element_units, reason_variable, rocket_system
 
 __all__ = ["calibrate", "table3_entries", "Table3Entry", "FitError"]
 
@@ -199,7 +199,8 @@ def calibrate(slice_: dict, progress=None) -> xr.Dataset:
             claims.add(f"calibration.check.{label}", np.nan, _unit(chk["free"]), passed=False,
                        note=f"free fit with {spec['fit']}; configured {cdefault[-1]:g}; failed: "
                             f"{why}")
-            check_rows.append((label, np.nan, np.nan, np.nan, cdefault[-1], why))
+            check_rows.append((label, np.nan, np.nan, np.nan, cdefault[-1], why,
+                               _unit(chk["free"])))
             if progress:
                 progress(f"check {label}: failed: {why}")
             continue
@@ -209,7 +210,7 @@ def calibrate(slice_: dict, progress=None) -> xr.Dataset:
                    passed=abs(cbest[-1] - cdefault[-1]) <= max(3 * s, h),
                    note=f"free fit with {spec['fit']}; configured {cdefault[-1]:g}; "
                         f"refit sd {s:.3g}, half-range {h:.3g}")
-        check_rows.append((label, cbest[-1], s, h, cdefault[-1], ""))
+        check_rows.append((label, cbest[-1], s, h, cdefault[-1], "", _unit(chk["free"])))
         if progress:
             progress(f"check {label}: {cbest[-1]:.5g} +- {s:.2g} (configured {cdefault[-1]:g})")
 
@@ -217,21 +218,21 @@ def calibrate(slice_: dict, progress=None) -> xr.Dataset:
     labels = [name for name, _ in free]
     ds = xr.Dataset(
         {
-            "fitted": ("parameter", best, {"long_name": "least-squares value", "units": "see parameter_unit"}),
-            "configured": ("parameter", default, {"long_name": "value in the configuration",
-                                                  "units": "see parameter_unit"}),
-            "refit_sd": ("parameter", spread, {"long_name": "standard deviation over perturbed-table refits",
-                                               "units": "see parameter_unit"}),
+            "fitted": ("parameter", best,
+                       per_element_units("least-squares value", "parameter_unit")),
+            "configured": ("parameter", default,
+                           per_element_units("value in the configuration", "parameter_unit")),
+            "refit_sd": ("parameter", spread,
+                         per_element_units("standard deviation over perturbed-table refits",
+                                           "parameter_unit")),
             "refit_half_range": ("parameter", half_range,
-                                 {"long_name": "half-range over perturbed-table refits",
-                                  "units": "see parameter_unit"}),
+                                 per_element_units("half-range over perturbed-table refits",
+                                                   "parameter_unit")),
             "parameter_unit": ("parameter", np.array([_unit(n) for n in labels], dtype=object),
-                               {"long_name": "unit of the parameter", "units": "1"}),
-            "paper": ("entry", paper, {"long_name": "Table 3 value", "units": "s-1 (re) or rad s-1 (im)"}),
-            "model": ("entry", predicted, {"long_name": "model value at the fitted parameters",
-                                           "units": "s-1 (re) or rad s-1 (im)"}),
-            "residual": ("entry", predicted - paper, {"long_name": "model minus Table 3",
-                                                      "units": "s-1 (re) or rad s-1 (im)"}),
+                               {"long_name": "unit of the parameter (UDUNITS)", "units": "1"}),
+            "paper": ("entry", paper, _rate_attrs("Table 3 value")),
+            "model": ("entry", predicted, _rate_attrs("model value at the fitted parameters")),
+            "residual": ("entry", predicted - paper, _rate_attrs("model minus Table 3")),
             "used_in_fit": ("entry", used.astype(np.int8), {"long_name": "1 if the entry was fitted",
                                                             "units": "1"}),
         },
@@ -250,17 +251,20 @@ def calibrate(slice_: dict, progress=None) -> xr.Dataset:
 
 def _checks_dataset(rows) -> xr.Dataset:
     """The identifiability checks: one row per extra free parameter."""
-    label, value, sd, half, configured, why = (list(col) for col in zip(*rows))
+    label, value, sd, half, configured, why, unit = (list(col) for col in zip(*rows))
     return xr.Dataset(
         {
-            "check_value": ("check", value, {"long_name": "value of the extra free parameter",
-                                             "units": "see check"}),
-            "check_refit_sd": ("check", sd, {"long_name": "sd over perturbed refits",
-                                             "units": "see check"}),
-            "check_refit_half_range": ("check", half, {"long_name": "half-range over perturbed "
-                                                       "refits", "units": "see check"}),
-            "check_configured": ("check", configured, {"long_name": "configured value",
-                                                       "units": "see check"}),
+            "check_value": ("check", value, per_element_units(
+                "value of the extra free parameter", "check_unit")),
+            "check_refit_sd": ("check", sd, per_element_units("sd over perturbed refits",
+                                                              "check_unit")),
+            "check_refit_half_range": ("check", half, per_element_units(
+                "half-range over perturbed refits", "check_unit")),
+            "check_configured": ("check", configured, per_element_units("configured value",
+                                                                        "check_unit")),
+            "check_unit": ("check", np.array(unit, dtype=object),
+                           {"long_name": "unit of the extra free parameter (UDUNITS)",
+                            "units": "1"}),
             "check_reason": reason_variable("check", why, "why the check failed to give a "
                                             "value (empty where it gave one)"),
         },
@@ -271,3 +275,11 @@ def _checks_dataset(rows) -> xr.Dataset:
 
 def _unit(name: str) -> str:
     return FIELD_SPECS[name].unit
+
+
+def _rate_attrs(long_name: str) -> dict[str, str]:
+    """Attributes of Table 3 entries: real parts [1/s] and imaginary parts [rad/s], one
+    unit in UDUNITS, where the radian is 1."""
+    return {"long_name": long_name, "units": "s-1",
+            "comment": "real parts (.re) are decay rates in s-1, imaginary parts (.im) "
+                       "angular frequencies in rad s-1, the same unit since the radian is 1"}

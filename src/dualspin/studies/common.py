@@ -5,6 +5,13 @@ A study may report *claims*: numbers (or pass/fail checks) that the reproduction
 table compares with the paper.  They travel inside the study's Dataset as the
 variables ``claim_value``, ``claim_unit``, ``claim_pass`` and ``claim_note`` over
 the dimension ``claim`` (claim ids as in docs/protocols.md, 'Claims and the reproduction table').
+Claims come in many units, and a NetCDF variable has one: ``claim_value`` has
+``units = "1"`` and each claim's own unit, a UDUNITS string, is ``claim_unit`` (the
+variable's ``comment`` says so).  The same holds wherever one variable lists
+quantities of different units (:func:`per_element_units`).
+
+Units are UDUNITS strings throughout (CF conventions §3.1): angles in ``degree``
+(``deg`` is not a UDUNITS unit) or ``rad``, rates in ``rad s-1``, time axes as in :func:`time_attrs`.
 
 Not every configured input has an answer: an equilibrium Newton cannot reach from the
 origin, a branch lost at a fold, a threshold bracket that holds no change (its ends
@@ -44,10 +51,14 @@ from .outcomes import NOT_INTEGRATED
 
 __all__ = ["rocket_system", "rocket_compiled_system", "ClaimSet", "wind_tag",
            "parameters_from_slice", "case_parameters", "sign_combinations", "parameter_grid",
-           "attrs", "NOT_INTEGRATED", "integrate_finite", "NOT_FOUND", "Equilibrium",
+           "attrs", "field_attrs", "STANDARD_NAMES", "time_attrs", "per_element_units",
+           "TIME_UNITS", "NOT_INTEGRATED", "integrate_finite", "NOT_FOUND", "Equilibrium",
            "find_equilibrium", "follow_branch", "branch_eigenvalues", "reason_variable"]
 
 DEG = 180.0 / math.pi
+#: Reference time of every time axis: t = 0 is the start of each run, when the wind
+#: steps on.  The motion has no calendar date, so the date is nominal (CF §4.4 asks for one).
+TIME_UNITS = "s since 2000-01-01 00:00:00"
 
 
 def rocket_system(divergence_bound_rad: float = math.pi / 2) -> System:
@@ -99,6 +110,37 @@ def attrs(long_name: str, units: str) -> dict[str, str]:
     return {"long_name": long_name, "units": units}
 
 
+#: CF standard names of the model fields that have one (CF standard name table).
+STANDARD_NAMES = {"density": "air_density"}
+
+
+def field_attrs(field: str, long_name: str, units: str) -> dict[str, str]:
+    """:func:`attrs` of a model field, with its CF ``standard_name`` where it has one."""
+    out = attrs(long_name, units)
+    if field in STANDARD_NAMES:
+        out["standard_name"] = STANDARD_NAMES[field]
+    return out
+
+
+def time_attrs(long_name: str = "time since the wind step") -> dict[str, str]:
+    """Attributes of a time axis [s]: ``standard_name = "time"`` with the reference
+    time :data:`TIME_UNITS` (CF §4.4), t = 0 being the start of the run."""
+    return {"long_name": long_name, "standard_name": "time", "units": TIME_UNITS,
+            "calendar": "standard",
+            "comment": "seconds since the start of the run (t = 0, when the wind steps on); "
+                       "the reference date is nominal: the motion has no calendar date"}
+
+
+def per_element_units(long_name: str, unit_variable: str) -> dict[str, str]:
+    """Attributes of a variable whose elements have different units, each given by the
+    string variable ``unit_variable`` over the same dimension: ``units = "1"`` (one
+    variable has one unit) and a ``comment`` that says where the units are."""
+    return {"long_name": long_name, "units": "1",
+            "comment": f"each element is in its own unit, the UDUNITS string of "
+                       f"{unit_variable} at the same index; units = '1' only because one "
+                       f"variable holds quantities of different units"}
+
+
 def parameters_from_slice(slice_: dict, **overrides) -> RocketParameters:
     """Parameters of the feature point named by the slice's case."""
     return cfg.parameters_for(slice_, slice_["study"]["spec"]["feature_point"], **overrides)
@@ -124,6 +166,9 @@ class ClaimSet:
 
     def add(self, claim: str, value: float, unit: str, *, passed: bool | None = None,
             note: str = "") -> None:
+        """Record claim ``claim``: its value in ``unit`` (a UDUNITS string, e.g.
+        ``degree``, ``rad s-1``, ``1``), whether its check holds (None: numeric only),
+        and how it was evaluated."""
         self.ids.append(claim)
         self.values.append(float(value))
         self.units.append(unit)
@@ -136,10 +181,10 @@ class ClaimSet:
         return xr.Dataset(
             {
                 "claim_value": ("claim", np.array(self.values),
-                                {"long_name": "reproduced value of the claim",
-                                 "units": "see claim_unit"}),
+                                per_element_units("reproduced value of the claim",
+                                                  "claim_unit")),
                 "claim_unit": ("claim", np.array(self.units, dtype=object),
-                               {"long_name": "unit of claim_value", "units": "1"}),
+                               {"long_name": "unit of claim_value (UDUNITS)", "units": "1"}),
                 "claim_pass": ("claim", np.array(self.passes),
                                {"long_name": "qualitative check of the claim (1 holds, 0 fails, "
                                              "NaN numeric only)", "units": "1"}),

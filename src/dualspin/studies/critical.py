@@ -33,7 +33,7 @@ from ..model import total_angle_of_attack
 from ..model.compiled import parameter_vector
 from . import outcomes
 from .common import (DEG, ClaimSet, attrs, case_parameters, integrate_finite,
-                     rocket_compiled_system)
+                     rocket_compiled_system, time_attrs)
 from .outcomes import DIVERGED, FAILED, NOT_INTEGRATED, REACHED_END
 
 __all__ = ["critical_trajectory"]
@@ -88,23 +88,23 @@ def critical_trajectory(slice_: dict, progress=None) -> xr.Dataset:
 
     ds = xr.Dataset(
         {
-            "delta1": ("time", state[0, :, 0] * DEG, attrs("pitch angle of attack delta1", "deg")),
-            "delta2": ("time", state[0, :, 1] * DEG, attrs("yaw angle of attack delta2", "deg")),
+            "delta1": ("time", state[0, :, 0] * DEG, attrs("pitch angle of attack delta1", "degree")),
+            "delta2": ("time", state[0, :, 1] * DEG, attrs("yaw angle of attack delta2", "degree")),
             "omega_eta": ("time", state[0, :, 2], attrs("transverse rate omega_eta", "rad s-1")),
             "omega_zeta": ("time", state[0, :, 3], attrs("transverse rate omega_zeta", "rad s-1")),
-            "total_aoa": ("time", total[0], attrs("total angle of attack", "deg")),
+            "total_aoa": ("time", total[0], attrs("total angle of attack", "degree")),
             "near_delta1": ("time", state[1, :, 0] * DEG,
-                            attrs("delta1 just below the model's own threshold", "deg")),
+                            attrs("delta1 just below the model's own threshold", "degree")),
             "near_delta2": ("time", state[1, :, 1] * DEG,
-                            attrs("delta2 just below the model's own threshold", "deg")),
+                            attrs("delta2 just below the model's own threshold", "degree")),
             "near_total_aoa": ("time", total[1],
-                               attrs("total angle of attack just below the model's threshold", "deg")),
-            "delta_c": ((), delta_c, attrs("angle where the total static moment changes sign", "deg")),
-            "delta_m": ((), delta_m[0], attrs("largest total angle of attack (NaN unless the run reached its end)", "deg")),
+                               attrs("total angle of attack just below the model's threshold", "degree")),
+            "delta_c": ((), delta_c, attrs("angle where the total static moment changes sign", "degree")),
+            "delta_m": ((), delta_m[0], attrs("largest total angle of attack (NaN unless the run reached its end)", "degree")),
             "near_cm_alpha3": ((), crit.bounded_side[0],
                                attrs("largest bounded m_z2 of the model's threshold bracket", "rad-3")),
-            "near_delta_c": ((), delta_c_near, attrs("delta_c at near_cm_alpha3", "deg")),
-            "near_delta_m": ((), delta_m[1], attrs("largest total angle of attack at near_cm_alpha3", "deg")),
+            "near_delta_c": ((), delta_c_near, attrs("delta_c at near_cm_alpha3", "degree")),
+            "near_delta_m": ((), delta_m[1], attrs("largest total angle of attack at near_cm_alpha3", "degree")),
             "diverged": ((), np.int8(status[0] == DIVERGED),
                          attrs("1 if the configured case diverged (not if the solver failed)", "1")),
             "t_diverged": ((), t_div, attrs("time of divergence (NaN unless diverged)", "s")),
@@ -123,7 +123,7 @@ def critical_trajectory(slice_: dict, progress=None) -> xr.Dataset:
                                                  "threshold is NaN (empty where it is a number)"),
             **outcomes.run_log([(crit, {})], "rad-3", {}),
         },
-        coords={"time": ("time", sol.sample_time, attrs("time since the wind step", "s"))},
+        coords={"time": ("time", sol.sample_time, time_attrs())},
         attrs={"feature_point": spec["feature_point"], "case": slice_["study"]["case"],
                "figure": spec.get("figure", ""), "cm_alpha3": p.cm_alpha3, "wy2": p.wy2,
                "wz2": p.wz2, "initial_state": str(x0.tolist()),
@@ -133,14 +133,14 @@ def critical_trajectory(slice_: dict, progress=None) -> xr.Dataset:
                "divergence_margin_rad": outcomes.DETECTION_MARGIN},
     )
     claims = ClaimSet()
-    claims.add("delta_c", delta_c, "deg", note=f"sqrt(-m_z0/m_z2) with m_z0 = {p.cm_alpha:g}, "
+    claims.add("delta_c", delta_c, "degree", note=f"sqrt(-m_z0/m_z2) with m_z0 = {p.cm_alpha:g}, "
                                                 f"m_z2 = {p.cm_alpha3:g}")
-    claims.add("delta_m", delta_m[0], "deg", passed=None if np.isfinite(delta_m[0]) else False,
+    claims.add("delta_m", delta_m[0], "degree", passed=None if np.isfinite(delta_m[0]) else False,
                note=(f"{outcome}: this model's critical m_z2 at this wind is "
                      f"{crit.critical[0]:.4g} (< {p.cm_alpha3:g})" if status[0] == DIVERGED else
                      f"{outcome}: no amplitude over the window" if status[0] == FAILED else
                      f"largest total angle of attack over {duration:g} s"))
-    claims.add("delta_m.near_threshold", delta_m[1], "deg",
+    claims.add("delta_m.near_threshold", delta_m[1], "degree",
                passed=None if np.isfinite(delta_m[1]) else False,
                note=(f"largest total angle of attack at m_z2 = {crit.bounded_side[0]:.5g}, the "
                      f"bounded end of this model's threshold bracket (delta_c there = "

@@ -1,6 +1,8 @@
 """Table 3: Jacobian eigenvalues and the type of the equilibrium under a steady wind.
 
-The equilibrium is found by Newton's method from the origin.  Where Newton does not
+The equilibrium is found by Newton's method from the origin; its state is stored as
+the angles of attack δ1, δ2 [rad] (``equilibrium_angle``, also in degrees) and the
+transverse rates ωη, ωζ [rad/s] (``equilibrium_rate``).  Where Newton does not
 reach one (no convergence, a singular Jacobian, a non-finite iterate) the case is a
 result all the same: the equilibrium, eigenvalues and modes are NaN, the
 classification ``"not found"``, every claim NaN with the reason as its note, and the
@@ -59,13 +61,14 @@ def equilibrium_eigenvalues(slice_: dict, progress=None) -> xr.Dataset:
     mode = np.arange(1, modes.size + 1)
     ds = xr.Dataset(
         {
-            "equilibrium": ("state", x_eq, {"long_name": "equilibrium state (delta1, delta2 "
-                                            "[rad]; omega_eta, omega_zeta [rad/s])",
-                                            "units": "rad or rad s-1 (see state)"}),
+            "equilibrium_angle": ("angle", x_eq[:2], {"long_name": "angles of attack at "
+                                                      "equilibrium", "units": "rad"}),
+            "equilibrium_rate": ("rate", x_eq[2:], {"long_name": "transverse rates at "
+                                                    "equilibrium", "units": "rad s-1"}),
             "delta1_eq_deg": ((), x_eq[0] * DEG, {"long_name": "pitch angle of attack at "
-                                                  "equilibrium", "units": "deg"}),
+                                                  "equilibrium", "units": "degree"}),
             "delta2_eq_deg": ((), x_eq[1] * DEG, {"long_name": "yaw angle of attack at "
-                                                  "equilibrium", "units": "deg"}),
+                                                  "equilibrium", "units": "degree"}),
             "eig_real": ("eig", ev.real, {"long_name": "real part of Jacobian eigenvalue",
                                           "units": "s-1"}),
             "eig_imag": ("eig", ev.imag, {"long_name": "imaginary part of Jacobian eigenvalue",
@@ -81,7 +84,8 @@ def equilibrium_eigenvalues(slice_: dict, progress=None) -> xr.Dataset:
                                                   "(empty where it was found)"),
         },
         coords={
-            "state": ("state", list(system.state_names), {"long_name": "state component"}),
+            "angle": ("angle", list(system.state_names[:2]), {"long_name": "angle of attack"}),
+            "rate": ("rate", list(system.state_names[2:]), {"long_name": "transverse rate"}),
             "eig": ("eig", eig, {"long_name": "eigenvalue index (decreasing imaginary part)"}),
             "mode": ("mode", mode, {"long_name": "oscillation mode"}),
             "wy2": ((), wy, {"long_name": "vertical wind w_y2", "units": "m s-1"}),

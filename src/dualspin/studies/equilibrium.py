@@ -104,7 +104,7 @@ def equilibrium_branch(slice_: dict, progress=None) -> xr.Dataset:
         progress(f"{fp} {comp} 0..{w[-1]:g} m/s: {w.size} points, slope {slope:.5f} deg/(m/s)")
     tag = "wy" if comp == "wy2" else "wz"
     claims = ClaimSet()
-    claims.add(f"equilibrium.slope.{fp.lower()}.{tag}", slope, "deg/(m s-1)",
+    claims.add(f"equilibrium.slope.{fp.lower()}.{tag}", slope, "degree/(m s-1)",
                passed=slope < 0 and linear,
                note=(f"delta{acted + 1} slope; largest departure from the line "
                      f"{departure:.3g} deg = {_fraction(departure, span)} of the {span:.3g} deg "
@@ -117,19 +117,19 @@ def equilibrium_branch(slice_: dict, progress=None) -> xr.Dataset:
     ds = xr.Dataset(
         {
             "delta1_eq": ("wind", delta_deg[:, 0], {"long_name": "pitch angle of attack at "
-                                                    "equilibrium", "units": "deg"}),
+                                                    "equilibrium", "units": "degree"}),
             "delta2_eq": ("wind", delta_deg[:, 1], {"long_name": "yaw angle of attack at "
-                                                    "equilibrium", "units": "deg"}),
+                                                    "equilibrium", "units": "degree"}),
             "omega_eta_eq": ("wind", x[:, 2], {"long_name": "transverse rate omega_eta at "
                                                "equilibrium", "units": "rad s-1"}),
             "omega_zeta_eq": ("wind", x[:, 3], {"long_name": "transverse rate omega_zeta at "
                                                 "equilibrium", "units": "rad s-1"}),
             "total_aoa_eq": ("wind", total_angle_of_attack(x[:, 0], x[:, 1]) * DEG,
                              {"long_name": "total angle of attack at equilibrium",
-                              "units": "deg"}),
+                              "units": "degree"}),
             "air_relative_aoa_eq": ("wind", air_relative_angle_of_attack(x, along) * DEG,
                                     {"long_name": "angle between axis and air-relative "
-                                                  "velocity at equilibrium", "units": "deg"}),
+                                                  "velocity at equilibrium", "units": "degree"}),
             "eig_real": (("wind", "eig"), ev.real, {"long_name": "real part of Jacobian "
                                                     "eigenvalue", "units": "s-1"}),
             "eig_imag": (("wind", "eig"), ev.imag, {"long_name": "imaginary part of Jacobian "
@@ -144,10 +144,10 @@ def equilibrium_branch(slice_: dict, progress=None) -> xr.Dataset:
                                                   "(empty where it was found)"),
             "slope": ("angle", [fits[0][0], fits[1][0]],
                       {"long_name": "least-squares slope of delta_i through the origin",
-                       "units": "deg/(m s-1)"}),
+                       "units": "degree/(m s-1)"}),
             "max_departure": ("angle", [fits[0][1], fits[1][1]],
                               {"long_name": "largest departure of delta_i from the fitted line",
-                               "units": "deg"}),
+                               "units": "degree"}),
         },
         coords={
             "wind": ("wind", w, {"long_name": f"wind component {comp}", "units": "m s-1"}),

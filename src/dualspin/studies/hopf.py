@@ -42,9 +42,9 @@ from ..engine.outcomes import failure_causes
 from ..engine.periodic import ShootingError, continue_cycles_from_hopf
 from ..model.compiled import parameter_vector
 from . import outcomes
-from .common import (DEG, ClaimSet, attrs, branch_eigenvalues, case_parameters,
+from .common import (DEG, ClaimSet, attrs, branch_eigenvalues, case_parameters, field_attrs,
                      find_equilibrium, follow_branch, parameter_grid, reason_variable,
-                     rocket_compiled_system, rocket_system)
+                     rocket_compiled_system, rocket_system, time_attrs)
 from .outcomes import DIVERGED, FAILED
 
 __all__ = ["hopf_study"]
@@ -259,7 +259,7 @@ def _claims(wanted, hopf, hopf_reason, cycles, rho_p, amp_protocol, amp_long, la
                f"solver failure ({cause}) at t = {long.final_time[0]:.4g} s"
                if long.status[0] == FAILED else
                f"half-range over the last {LONG_TAIL:g} s of a {t_long:g}-s run")
-        claims.add(wanted["cycle_amplitude"], amp_long, "deg",
+        claims.add(wanted["cycle_amplitude"], amp_long, "degree",
                    passed=None if np.isfinite(amp_long) else False,
                    note=f"{end}; {lam_text}; {cyc}")
     if "fold" in wanted:
@@ -276,7 +276,7 @@ def _claims(wanted, hopf, hopf_reason, cycles, rho_p, amp_protocol, amp_long, la
     if "protocol_amplitude" in wanted:
         lasting = np.isfinite(amp_long) and amp_long >= 0.5 * amp_protocol
         lost = long.status[0] == FAILED and not np.isfinite(amp_protocol)
-        claims.add(wanted["protocol_amplitude"], amp_protocol, "deg",
+        claims.add(wanted["protocol_amplitude"], amp_protocol, "degree",
                    passed=False if lost else None,
                    note=f"half-range of delta1 sampled every {dt_paper:.4g} s between {t_tr:g} s "
                         f"and {t_win:g} s; "
@@ -293,8 +293,8 @@ def _dataset(rho, branch, modes, hopf, cycles, portrait_time, portrait, long, rh
     folds = cycles.folds if cycles is not None else []
     nan = math.nan
     data = {
-        "equilibrium_delta1": ("density", branch.state[:, 0] * DEG, attrs("equilibrium delta1", "deg")),
-        "equilibrium_delta2": ("density", branch.state[:, 1] * DEG, attrs("equilibrium delta2", "deg")),
+        "equilibrium_delta1": ("density", branch.state[:, 0] * DEG, attrs("equilibrium delta1", "degree")),
+        "equilibrium_delta2": ("density", branch.state[:, 1] * DEG, attrs("equilibrium delta2", "degree")),
         "eig_real": (("density", "mode"), modes.real,
                      attrs("real part of the eigenvalue pair (decay rate if < 0)", "s-1")),
         "eig_imag": (("density", "mode"), modes.imag, attrs("frequency of the eigenvalue pair", "rad s-1")),
@@ -308,22 +308,22 @@ def _dataset(rho, branch, modes, hopf, cycles, portrait_time, portrait, long, rh
                           attrs("density of the periodic orbit", "kg m-3")),
         "cycle_period": ("cycle", cycles.period if n_cyc else np.zeros(0), attrs("period", "s")),
         "cycle_amplitude": ("cycle", cycles.amplitude[:, 0] * DEG if n_cyc else np.zeros(0),
-                            attrs("half-range of delta1 on the orbit", "deg")),
+                            attrs("half-range of delta1 on the orbit", "degree")),
         "cycle_stable": ("cycle", cycles.stable.astype(np.int8) if n_cyc else np.zeros(0, np.int8),
                          attrs("1 if every non-trivial Floquet multiplier is inside the unit circle", "1")),
         "cycle_max_multiplier": ("cycle", np.abs(cycles.multipliers).max(axis=1) if n_cyc else np.zeros(0),
                                  attrs("largest Floquet multiplier modulus", "1")),
         "fold_density": ("fold", np.array([f.parameter for f in folds]), attrs("density at a fold of cycles", "kg m-3")),
         "fold_amplitude": ("fold", np.array([f.amplitude[0] * DEG for f in folds]),
-                           attrs("delta1 half-range at a fold of cycles", "deg")),
-        "portrait_delta1": ("portrait_time", portrait[:, 0] * DEG, attrs("delta1", "deg")),
-        "portrait_delta2": ("portrait_time", portrait[:, 1] * DEG, attrs("delta2", "deg")),
+                           attrs("delta1 half-range at a fold of cycles", "degree")),
+        "portrait_delta1": ("portrait_time", portrait[:, 0] * DEG, attrs("delta1", "degree")),
+        "portrait_delta2": ("portrait_time", portrait[:, 1] * DEG, attrs("delta2", "degree")),
         "portrait_omega_eta": ("portrait_time", portrait[:, 2], attrs("omega_eta", "rad s-1")),
         "portrait_omega_zeta": ("portrait_time", portrait[:, 3], attrs("omega_zeta", "rad s-1")),
-        "long_delta1": ("long_time", long.samples[0, :, 0] * DEG, attrs("delta1 over the long run", "deg")),
+        "long_delta1": ("long_time", long.samples[0, :, 0] * DEG, attrs("delta1 over the long run", "degree")),
         "amplitude_protocol": ((), amp_protocol,
-                               attrs("half-range of delta1 in the paper's window, its sampling", "deg")),
-        "amplitude_long": ((), amp_long, attrs("half-range of delta1 at the end of the long run", "deg")),
+                               attrs("half-range of delta1 in the paper's window, its sampling", "degree")),
+        "amplitude_long": ((), amp_long, attrs("half-range of delta1 at the end of the long run", "degree")),
         "long_status": outcomes.trajectory_status((), long.status[0],
                                                   "how the run at the portrait density ended"),
         "long_t_stop": outcomes.stop_time((), long.status[0], long.final_time[0],
@@ -332,10 +332,10 @@ def _dataset(rho, branch, modes, hopf, cycles, portrait_time, portrait, long, rh
                                           "the end)"),
     }
     coords = {
-        "density": ("density", rho, attrs("air density rho", "kg m-3")),
+        "density": ("density", rho, field_attrs("density", "air density rho", "kg m-3")),
         "mode": ("mode", [1, 2], {"long_name": "eigenvalue pair (1: larger frequency)"}),
-        "portrait_time": ("portrait_time", portrait_time, attrs("time in the paper's window", "s")),
-        "long_time": ("long_time", long.sample_time, attrs("time of the long run", "s")),
+        "portrait_time": ("portrait_time", portrait_time, time_attrs("time in the paper's window")),
+        "long_time": ("long_time", long.sample_time, time_attrs("time of the long run")),
     }
     return xr.Dataset(data, coords=coords, attrs={
         "feature_point": spec["feature_point"], "case": case,

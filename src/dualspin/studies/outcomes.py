@@ -132,12 +132,13 @@ def reasons(dims, values, long_name: str) -> tuple:
 
 
 def run_log(parts: list[tuple[ThresholdBracket, dict[str, np.ndarray]]], value_units: str,
-            label_names: dict[str, str]) -> dict[str, tuple]:
+            label_names: dict[str, str], value_comment: str = "") -> dict[str, tuple]:
     """Every run of the given threshold searches as variables over the dimension ``run``.
 
     ``parts`` pairs each search with per-problem labels (name -> (K,) array, indexed by
     the run's problem); ``label_names`` gives each label's long name.  Variables:
-    ``run_value`` [``value_units``], ``run_end_time`` [s], ``run_status`` (flags),
+    ``run_value`` [``value_units``, a UDUNITS string; ``value_comment``, if given,
+    becomes its ``comment``], ``run_end_time`` [s], ``run_status`` (flags),
     ``run_t_stop`` [s] and ``run_<label>``.
     """
     value, end, status, t_stop = [], [], [], []
@@ -151,7 +152,10 @@ def run_log(parts: list[tuple[ThresholdBracket, dict[str, np.ndarray]]], value_u
             labels[name].append(np.asarray(per_problem[name])[bracket.probe_problem])
     join = (lambda arrays, dtype=float: np.concatenate(arrays).astype(dtype) if arrays
             else np.zeros(0, dtype))
-    out = {"run_value": ("run", join(value), _attrs("value of the swept parameter", value_units)),
+    value_attrs = _attrs("value of the swept parameter", value_units)
+    if value_comment:
+        value_attrs["comment"] = value_comment
+    out = {"run_value": ("run", join(value), value_attrs),
            "run_end_time": ("run", join(end), _attrs("end time of the run", "s")),
            "run_status": trajectory_status("run", join(status, np.int8),
                                            "how the run of the threshold search ended"),

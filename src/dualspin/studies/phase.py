@@ -32,7 +32,7 @@ from ..model import total_angle_of_attack
 from ..model.compiled import parameter_vector
 from . import outcomes
 from .common import (DEG, ClaimSet, attrs, find_equilibrium, parameters_from_slice,
-                     reason_variable, rocket_compiled_system, rocket_system)
+                     reason_variable, rocket_compiled_system, rocket_system, time_attrs)
 from .outcomes import DIVERGED, FAILED
 
 __all__ = ["phase_trajectories"]
@@ -77,19 +77,19 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
     centre[failed], half_range[failed] = np.nan, np.nan
     ds = xr.Dataset(
         {
-            "delta1": (("run", "time"), d1, attrs("pitch angle of attack delta1", "deg")),
-            "delta2": (("run", "time"), d2, attrs("yaw angle of attack delta2", "deg")),
+            "delta1": (("run", "time"), d1, attrs("pitch angle of attack delta1", "degree")),
+            "delta2": (("run", "time"), d2, attrs("yaw angle of attack delta2", "degree")),
             "omega_eta": (("run", "time"), state[..., 2], attrs("transverse rate omega_eta", "rad s-1")),
             "omega_zeta": (("run", "time"), state[..., 3], attrs("transverse rate omega_zeta", "rad s-1")),
             "total_aoa": (("run", "time"), total_angle_of_attack(state[..., 0], state[..., 1]) * DEG,
-                          attrs("total angle of attack", "deg")),
-            "delta1_eq": ("run", eq[:, 0] * DEG, attrs("equilibrium pitch angle of attack", "deg")),
-            "delta2_eq": ("run", eq[:, 1] * DEG, attrs("equilibrium yaw angle of attack", "deg")),
+                          attrs("total angle of attack", "degree")),
+            "delta1_eq": ("run", eq[:, 0] * DEG, attrs("equilibrium pitch angle of attack", "degree")),
+            "delta2_eq": ("run", eq[:, 1] * DEG, attrs("equilibrium yaw angle of attack", "degree")),
             "equilibrium_reason": reason_variable("run", eq_reason, "why the equilibrium is NaN "
                                                   "(empty where it was found)"),
-            "centre": (("run", "angle"), centre, attrs("mid-range of the angle over the window", "deg")),
+            "centre": (("run", "angle"), centre, attrs("mid-range of the angle over the window", "degree")),
             "half_range": (("run", "angle"), half_range,
-                           attrs("half of the range of the angle over the window", "deg")),
+                           attrs("half of the range of the angle over the window", "degree")),
             "diverged": ("run", diverged.astype(np.int8),
                          attrs("1 if the total angle of attack exceeded the bound", "1")),
             "t_diverged": ("run", np.where(diverged, sol.final_time, np.nan),
@@ -98,7 +98,7 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
             "t_stop": outcomes.stop_time("run", sol.status, sol.final_time),
         },
         coords={
-            "time": ("time", time, attrs("time since the wind step", "s")),
+            "time": ("time", time, time_attrs()),
             "run": ("run", np.arange(len(winds)), {"long_name": "run index (0 = no wind)"}),
             "wy2": ("run", [w["wy2"] for w in winds], attrs("vertical wind w_y2", "m s-1")),
             "wz2": ("run", [w["wz2"] for w in winds], attrs("lateral wind w_z2", "m s-1")),
@@ -128,7 +128,7 @@ def _single_component_claims(case: str, winds: list[dict], centre: np.ndarray,
     departure = float(np.max(np.abs(shift - slope * speed)) / np.max(np.abs(shift)))
     strongest = int(np.argmax(np.abs(speed))) + 1
     change = float(half_range[strongest, k] / half_range[0, k] - 1.0)
-    claims.add(f"phase.{case}.{name}_centre_shift", slope, "deg/(m s-1)",
+    claims.add(f"phase.{case}.{name}_centre_shift", slope, "degree/(m s-1)",
                note=f"mid-range of {name} over the window, shift from the no-wind run")
     claims.add(f"phase.{case}.{name}_amplitude_change", change, "1",
                note=f"half-range of {name}: {half_range[0, k]:.3g} deg without wind, "

@@ -38,8 +38,8 @@ from ..model import FIELD_SPECS, PAPER_SYMBOLS
 from ..model.compiled import (parameter_vector, rocket_delta1_rate_compiled,
                               rocket_delta2_rate_compiled)
 from . import outcomes
-from .common import (DEG, ClaimSet, attrs, case_parameters, parameter_grid,
-                     rocket_compiled_system)
+from .common import (DEG, ClaimSet, attrs, case_parameters, field_attrs, parameter_grid,
+                     rocket_compiled_system, time_attrs)
 
 __all__ = ["projection_sequence_study"]
 
@@ -62,7 +62,7 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
     transient = cfg.setting(settings, spec, "transient")
     interval = cfg.setting(settings, spec, "sample_interval")
     component = spec["component"]
-    scale, unit = DEG, "deg"                     # the schema allows angles only
+    scale, unit = DEG, "degree"                  # the schema allows angles only
     settle = settings["settle_tolerance"]["value"] / DEG
     max_steps = outcomes.max_steps(slice_)
 
@@ -117,8 +117,9 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
         },
         coords={
             "value": ("value", seq.values,
-                      attrs(f"{FIELD_SPECS[name].long_name}", sweep["unit"])),
-            "sample_time": ("sample", seq.sample_time, attrs("time of the stroboscopic sample", "s")),
+                      field_attrs(name, f"{FIELD_SPECS[name].long_name}", sweep["unit"])),
+            "sample_time": ("sample", seq.sample_time,
+                            time_attrs("time of the stroboscopic sample")),
         },
         attrs={
             "parameter": name, "parameter_symbol": PAPER_SYMBOLS.get(name, name),

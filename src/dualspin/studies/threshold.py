@@ -32,7 +32,8 @@ from ..engine.thresholds import converged_critical_values, critical_values
 from ..model import FIELD_SPECS, PAPER_SYMBOLS
 from ..model.compiled import parameter_vector
 from . import outcomes
-from .common import ClaimSet, attrs, case_parameters, rocket_compiled_system, sign_combinations
+from .common import (ClaimSet, attrs, case_parameters, per_element_units, rocket_compiled_system,
+                     sign_combinations)
 
 __all__ = ["threshold_study"]
 
@@ -95,20 +96,26 @@ def threshold_study(slice_: dict, progress=None) -> xr.Dataset:
         for r, rung in enumerate(lad.rungs):
             ladder_t[r] = rung.t_end
             ladder_lo[i, r], ladder_hi[i, r] = rung.lower[0], rung.upper[0]
-    unit = variants[0]["sweep"]["unit"] if len({v["sweep"]["unit"] for v in variants}) == 1 else ""
+    units = {v["sweep"]["unit"] for v in variants}
+    unit = units.pop() if len(units) == 1 else None
+
+    def value(long_name: str) -> dict:
+        # Variants sweeping parameters of different units: each in its swept_units.
+        return attrs(long_name, unit) if unit else per_element_units(long_name, "swept_units")
+
     ds = xr.Dataset(
         {
-            "critical": ("variant", crit, attrs("critical value (midpoint of the bracket)", unit)),
-            "critical_lower": ("variant", lower, attrs("lower end of the bracket", unit)),
-            "critical_upper": ("variant", upper, attrs("upper end of the bracket", unit)),
+            "critical": ("variant", crit, value("critical value (midpoint of the bracket)")),
+            "critical_lower": ("variant", lower, value("lower end of the bracket")),
+            "critical_upper": ("variant", upper, value("upper end of the bracket")),
             "end_time": ("variant", used, attrs("end time at which the bracket converged", "s")),
             "ladder_lower": (("variant", "ladder"), ladder_lo,
-                             attrs("lower end of the bracket at each end time", unit)),
+                             value("lower end of the bracket at each end time")),
             "ladder_upper": (("variant", "ladder"), ladder_hi,
-                             attrs("upper end of the bracket at each end time", unit)),
+                             value("upper end of the bracket at each end time")),
             "critical_by_sign": (("variant", "sign"), by_sign,
-                                 attrs("critical value for each sign pattern of the initial state",
-                                       unit)),
+                                 value("critical value for each sign pattern of the initial "
+                                       "state")),
             "critical_status": outcomes.threshold_status(
                 "variant", [lad.final.bracketed[0] for lad in ladders],
                 [lad.final.failed[0] for lad in ladders],
@@ -123,9 +130,12 @@ def threshold_study(slice_: dict, progress=None) -> xr.Dataset:
             "critical_by_sign_reason": outcomes.reasons(
                 ("variant", "sign"), np.stack([sp.reason for sp in spreads]),
                 "why the critical value of the sign pattern is NaN (empty where it is a number)"),
-            **outcomes.run_log(runs, unit, {
+            **outcomes.run_log(runs, unit or "1", {
                 "variant": "variant of the run", "search": "search the run belongs to",
-                "sign_pattern": "signs of the initial state of the run"}),
+                "sign_pattern": "signs of the initial state of the run"},
+                value_comment="" if unit else "each run in the swept_units of its variant "
+                "(run_variant); units = '1' only because the variants sweep parameters of "
+                "different units"),
         },
         coords={
             "variant_label": ("variant", [_label(v) for v in variants],
