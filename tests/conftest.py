@@ -1,12 +1,15 @@
-"""Shared fixtures: the repository's configuration and parameter sets."""
+"""Shared fixtures: the repository's configuration and parameter sets, and the tiny
+workflow run."""
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 import pytest
 
 from dualspin import config as cfg
+from workflow_run import TINY, run_snakemake
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "config" / "config.yaml"
@@ -31,3 +34,29 @@ def fp2(config):
 @pytest.fixture(scope="session")
 def schema_path() -> Path:
     return SCHEMA
+
+
+@pytest.fixture(scope="session")
+def tiny(tmp_path_factory):
+    """A copy of the tiny configuration, taken once."""
+    path = tmp_path_factory.mktemp("config") / TINY.name
+    shutil.copyfile(TINY, path)
+    return path
+
+
+@pytest.fixture(scope="session")
+def package(tmp_path_factory):
+    """A copy of the package the Snakemake runs import, taken once."""
+    base = tmp_path_factory.mktemp("package")
+    shutil.copytree(ROOT / "src" / "dualspin", base / "dualspin",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    return base
+
+
+@pytest.fixture(scope="session")
+def tiny_run(tmp_path_factory, tiny, package):
+    """The workflow run on the tiny configuration: its working directory."""
+    workdir = tmp_path_factory.mktemp("tiny")
+    proc = run_snakemake(workdir, tiny, package=package)
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    return workdir

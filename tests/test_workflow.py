@@ -1,20 +1,20 @@
 """Snakemake end to end on a tiny configuration, in a temporary directory.
 
-Every Snakemake run here imports a copy of the package taken when the module's tests
-start (``PYTHONPATH``), and the rerun tests start from a copy of the tiny configuration,
-so that what they compare is one fixed tree, and a test may edit its own copy of a module.
+Every Snakemake run here imports a copy of the package taken when the session's first
+workflow test starts (``PYTHONPATH``), and the rerun tests start from a copy of the tiny
+configuration, so that what they compare is one fixed tree, and a test may edit its own
+copy of a module.  The fixtures ``tiny``, ``package`` and ``tiny_run`` are in
+``conftest.py``, shared with the tests of the run's outputs (``test_cf.py``).
 """
 
 from __future__ import annotations
 
 import copy
 import json
-import os
 import re
 import shlex
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
@@ -23,9 +23,9 @@ import yaml
 
 from dualspin import config as cfg
 from dualspin.io import read_dataset
+from workflow_run import ROOT, TINY
+from workflow_run import run_snakemake as _snakemake
 
-ROOT = Path(__file__).resolve().parents[1]
-TINY = ROOT / "tests" / "data" / "tiny_config.yaml"
 TINY_JOBS = {(study, case) for study, block in yaml.safe_load(TINY.read_text())["studies"].items()
              for case in block["cases"]}
 #: What the tiny configuration draws: every figure and table rule it has cases for.
@@ -37,23 +37,6 @@ EIGENVALUE_RERUN = {"run_study": 1, "reproduction_table": 1, "table3_comparison"
                     "html_report": 1, "all": 1}
 
 pytestmark = pytest.mark.workflow
-
-
-def _snakemake(workdir: Path | None, configfile, *extra: str, package: Path | None = None,
-               cwd: Path | None = None) -> subprocess.CompletedProcess:
-    """Run Snakemake on the repository's Snakefile; ``configfile`` is one path or a list."""
-    exe = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
-    cmd = [exe, "-s", str(ROOT / "Snakefile")]
-    if workdir is not None:
-        cmd += ["--directory", str(workdir)]
-    files = configfile if isinstance(configfile, list | tuple) else [configfile]
-    cmd += ["--configfile", *map(str, files)]       # one option: a repeated one replaces
-    cmd += ["--cores", "2", "--scheduler", "greedy", *extra]
-    # The rules call the `dualspin` console script of this interpreter's environment.
-    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
-    if package is not None:
-        env["PYTHONPATH"] = str(package)
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env, cwd=cwd)
 
 
 def _job_counts(out: str) -> dict[str, int]:
@@ -83,29 +66,6 @@ def _edited_config(base: Path, tmp_path: Path, edit) -> Path:
     path = tmp_path / "edited.yaml"
     path.write_text(yaml.safe_dump(config))
     return path
-
-
-@pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    path = tmp_path_factory.mktemp("config") / TINY.name
-    shutil.copyfile(TINY, path)
-    return path
-
-
-@pytest.fixture(scope="module")
-def package(tmp_path_factory):
-    base = tmp_path_factory.mktemp("package")
-    shutil.copytree(ROOT / "src" / "dualspin", base / "dualspin",
-                    ignore=shutil.ignore_patterns("__pycache__"))
-    return base
-
-
-@pytest.fixture(scope="module")
-def tiny_run(tmp_path_factory, tiny, package):
-    workdir = tmp_path_factory.mktemp("tiny")
-    proc = _snakemake(workdir, tiny, package=package)
-    assert proc.returncode == 0, proc.stderr[-4000:]
-    return workdir
 
 
 def test_every_job_writes_its_netcdf_with_provenance(tiny_run):
