@@ -241,7 +241,7 @@ log = logging.getLogger(__name__)
 
 #: Wall time [s] announced for compiling one driver.  Measured on a 2-core machine:
 #: 6–7 s for the rocket with or without a Poincaré section when the machine is idle,
-#: two to three times that while other jobs share the cores.
+#: 10–23 s when two workflow jobs compile at once on a loaded one.
 COMPILE_SECONDS = 15.0
 
 
