@@ -12,6 +12,9 @@ RUN_STATUS_ATTRS = {"units": "1", "long_name": "how the run ended", "flag_values
                     "flag_meanings": "reached_end diverged failed", "status_of": "trajectory"}
 FAILED = 3
 FIXED_DEFAULTS = {"wy2": 0.0, "wz2": 0.0, "cm_alpha3": 0.0, "cm_q3": 0.0}
+#: Time axes as the studies write them: seconds from the start of the run, with a
+#: nominal reference time (CF §4.4).
+TIME_UNITS = "s since 2000-01-01 00:00:00"
 
 
 def _var(dims, data, units, long_name, **extra):
@@ -108,6 +111,7 @@ def sequence_dataset(case="fp1_rho", *, parameter="density", symbol="ρ", units=
         attrs={"parameter": parameter, "parameter_symbol": symbol, "component": "delta1",
                "feature_point": fp, "case": case, "figure": figure, "panel": panel,
                **fixed, "duration": 7.0, "transient": 3.5, "sample_interval": 0.1167,
+               "settle_tolerance_deg": 0.01,
                "history": "2026-01-01T10:00:05Z created by dualspin 0.1.0: dualspin run",
                "config_sha256": "a" * 64, "git_commit": "0123abcd",
                "package_versions": "python=3.11 numpy=2.0"},
@@ -250,8 +254,8 @@ def hopf_dataset(case="fp1_rho", *, hopf_density=0.42, portrait=True, cycles=Tru
             "amplitude_protocol": _var((), 0.3, "deg", "half-range in the 7-s window"),
             "amplitude_long": _var((), 0.002, "deg", "half-range at the end of the long run"),
         })
-        coords["portrait_time"] = ("portrait_time", t, {"units": "s", "long_name": "time"})
-        coords["long_time"] = ("long_time", lt, {"units": "s", "long_name": "time"})
+        coords["portrait_time"] = ("portrait_time", t, {"units": TIME_UNITS, "long_name": "time"})
+        coords["long_time"] = ("long_time", lt, {"units": TIME_UNITS, "long_name": "time"})
     coords["claim"] = ("claim", np.array([hopf_claim_id(case)], dtype=object),
                        {"units": "1", "long_name": "claim id"})
     return xr.Dataset(data, coords=coords, attrs=attrs)
@@ -297,7 +301,7 @@ def critical_dataset(*, diverge=False, near=False, failed=False) -> xr.Dataset:
             **claims(["delta_c", "delta_m"], [25.6, float(np.nanmax(total))], ["deg", "deg"]),
             **extra,
         },
-        coords={"time": ("time", t, {"units": "s", "long_name": "time"}),
+        coords={"time": ("time", t, {"units": TIME_UNITS, "long_name": "time"}),
                 "claim": ("claim", np.array(["delta_c", "delta_m"], dtype=object),
                           {"units": "1", "long_name": "claim id"})},
         attrs={"feature_point": "FP2", "case": "fp2_mz2_22p7", "figure": "fig12",

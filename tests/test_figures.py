@@ -257,7 +257,7 @@ def test_table3_writes_table_and_figure(tmp_path):
     md = base.with_suffix(".md").read_text(encoding="utf-8").splitlines()
     header = "| case | mode | part | paper | reproduced | difference | tolerance | verdict |"
     assert md[0] == header
-    body = [line for line in md[2:] if line.startswith("| ")]
+    body = md[2:md.index("")]
     assert len(body) == len(eig_claims)
     for claim in eig_claims:
         _, fp, case, mode, part = claim.split(".")

@@ -17,7 +17,9 @@ from dualspin.figures import (FIGURES, critical_trajectory, damping_moment_seque
                               density_sequence, hopf_analysis, limit_cycle_portrait,
                               static_moment_sequences, wind_density_sequences, wind_sequence)
 from dualspin.figures import style
+from dualspin.figures.critical import DELTA_C_LABEL, DELTA_M_LABEL
 from dualspin.figures.labels import fixed_conditions, symbol_tex, unit_text
+from dualspin.figures.quantity import with_unit
 from dualspin.figures.sequences import match_hopf, panel_thresholds
 from dualspin.io import write_dataset
 
@@ -45,6 +47,17 @@ def assert_png_svg(base) -> None:
 
 def visible_axes(fig):
     return [ax for ax in fig.axes if ax.get_visible()]
+
+
+def note_text(ax) -> str:
+    """Every note and annotation written on or beside ``ax``, one string."""
+    return "\n".join(t.get_text() for t in ax.texts)
+
+
+def legend_texts(fig) -> list[str]:
+    """The texts of every legend of ``fig`` (figure legends and axes legends)."""
+    legends = [*fig.legends, *(ax.get_legend() for ax in fig.axes if ax.get_legend())]
+    return [t.get_text() for lg in legends for t in lg.get_texts()]
 
 
 def vertical_lines(ax) -> dict[str, float]:
@@ -118,9 +131,11 @@ def test_fig6_marks_transition_hopf_point_and_paper(tmp_path, drawn):
     lines = vertical_lines(ax)
     hopf = [x for label, x in lines.items() if label.startswith("Hopf point")]
     assert hopf == [pytest.approx(0.42)]
-    assert any(label.startswith("paper") and x == 0.5 for label, x in lines.items())
-    assert any("→" in label for label in lines)            # the refined class change
-    assert "subcritical" in " ".join(lines)
+    assert lines["paper's value"] == 0.5
+    note = note_text(ax)
+    assert f"not settled → settled at {with_unit('0.4995', 'kg m-3')}" in note   # refined
+    assert f"Hopf point ρ = {with_unit('0.42', 'kg m-3')}, subcritical" in note
+    assert f"paper: Hopf point at ρ ≈ {with_unit('0.5', 'kg m-3')}" in note
 
 
 def test_fig6_without_hopf_datasets_or_optional_variables(tmp_path, drawn):
@@ -140,10 +155,10 @@ def test_fig8_one_row_per_wind_in_wind_order(tmp_path, drawn):
     assert [ax.get_title() for ax in axes] == ["FP1, no wind, linear aerodynamics",
                                                "FP1, $w_{y2}$ = 20 m/s, linear aerodynamics",
                                                "FP1, $w_{y2}$ = 40 m/s, linear aerodynamics"]
-    labels = [" ".join(vertical_lines(ax)) + " ".join(ax.get_legend_handles_labels()[1])
-              for ax in axes]
-    assert "Hopf point from the eigenvalues" in labels[0]
-    assert "no Hopf point on the equilibrium branch" in labels[1]   # NaN Hopf density
+    assert "Hopf point from the eigenvalues (hopf study)" in vertical_lines(axes[0])
+    assert "Hopf point ρ = " in note_text(axes[0])
+    assert "no Hopf point on the equilibrium branch" in note_text(axes[1])   # NaN density
+    assert "Hopf point from the eigenvalues (hopf study)" not in vertical_lines(axes[1])
 
 
 def test_hopf_datasets_are_matched_by_case():
@@ -162,9 +177,9 @@ def test_fig9_sequence_without_any_transition(tmp_path, drawn):
     wind_sequence([ds], tmp_path / "fig9")
     assert_png_svg(tmp_path / "fig9")
     (ax,) = visible_axes(drawn[0])
-    assert "no change of class over the sweep" in ax.get_legend_handles_labels()[1]
-    assert ax.get_xlabel() == "vertical wind speed $w_{y2}$ [m/s]"
-    assert ax.get_ylabel() == r"sampled pitch angle of attack $\delta_1$ [°]"
+    assert "no change of class over the sweep" in note_text(ax)
+    assert ax.get_xlabel() == f"vertical wind speed $w_{{y2}}$ [{unit_text('m s-1')}]"
+    assert ax.get_ylabel() == rf"sampled pitch angle of attack $\delta_1$ [{unit_text('deg')}]"
 
 
 # ----------------------------------------------------------------- Fig. 10, 11
@@ -217,9 +232,8 @@ def test_marks_outside_the_sweep_keep_the_axis_and_say_so(tmp_path, drawn):
     static_moment_sequences(sequences + [threshold], tmp_path / "fig10")
     (ax,) = visible_axes(drawn[0])
     assert ax.get_xlim()[1] < 31.0
-    labels = ax.get_legend_handles_labels()[1]
-    assert any(label.startswith("critical") and label.endswith(", off the axis")
-               for label in labels)
+    assert any(line.startswith("critical") and line.endswith(", off the axis")
+               for line in note_text(ax).splitlines())
 
 
 def test_sequences_survive_all_nan_and_empty_inputs(tmp_path, drawn):
@@ -235,8 +249,7 @@ def test_sequences_survive_all_nan_and_empty_inputs(tmp_path, drawn):
     threshold["critical_by_sign"][:] = np.nan
     static_moment_sequences([empty, threshold], tmp_path / "nan")
     assert_png_svg(tmp_path / "nan")
-    labels = visible_axes(drawn[0])[0].get_legend_handles_labels()[1]
-    assert "no critical $m_{z2}$ in the bracket" in labels
+    assert "no critical $m_{z2}$ in the bracket" in note_text(visible_axes(drawn[0])[0])
 
 
 @pytest.mark.parametrize("func", [density_sequence, static_moment_sequences])
@@ -258,8 +271,9 @@ def test_fig7_three_panels_from_the_portrait_dataset(tmp_path, drawn):
     assert_png_svg(base)
     axes = visible_axes(drawn[0])
     assert len(axes) == 3
-    legend = " ".join(t.get_text() for t in axes[0].get_legend().get_texts())
-    assert "7-s window after the transient: 0.3°" in legend and "paper (Fig. 7): 1.6°" in legend
+    note = note_text(axes[0])
+    assert f"7-s window after the transient: {with_unit('0.3', 'deg')}" in note
+    assert f"paper (Fig. 7): {with_unit('1.6', 'deg')}" in note
     assert axes[2].get_xlabel() == "time [s]"
 
 
@@ -282,12 +296,13 @@ def test_hopf_analysis_two_panels_with_folds_and_missing_hopf_point(tmp_path, dr
     assert_png_svg(base)
     fig = drawn[0]
     eig, amp = visible_axes(fig)
-    assert eig.get_xlabel() == amp.get_xlabel() == r"air density $\rho$ [kg/m³]"
+    assert eig.get_xlabel() == amp.get_xlabel() == \
+        rf"air density $\rho$ [{unit_text('kg m-3')}]"
     texts = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert any(t.startswith("no wind: Hopf point ρ = 0.42 kg/m³") and "subcritical" in t
-               for t in texts)
-    assert "$w_{y2}$ = 20 m/s: no Hopf point" in texts
-    folds = [line for line in amp.get_lines() if line.get_marker() == "s"]
+    assert any(t.startswith(f"no wind: Hopf point ρ = {with_unit('0.42', 'kg m-3')}")
+               and "subcritical" in t for t in texts)
+    assert f"$w_{{y2}}$ = {with_unit('20', 'm s-1')}: no Hopf point; no cycle branch" in texts
+    folds = [line for line in amp.get_lines() if line.get_marker() == "p"]
     assert sum(len(line.get_xdata()) for line in folds) == 1
 
 
@@ -308,9 +323,12 @@ def test_fig12_phase_and_total_angle_with_delta_c_and_delta_m(tmp_path, drawn, d
     phase, total = visible_axes(drawn[0])
     levels = {line.get_label(): float(line.get_ydata()[0]) for line in total.get_lines()
               if line.get_label().startswith(r"$\delta")}
-    assert levels[r"$\delta_c$ = 25.6° (paper 25.6°)"] == pytest.approx(25.6)
-    assert any(v == pytest.approx(float(ds["delta_m"])) for v in levels.values())
-    assert phase.get_title() == "FP2, $m_{z2}$ = 22.7 rad⁻³, $w_{y2}$ = 60 m/s"
+    assert levels[DELTA_C_LABEL] == pytest.approx(25.6)
+    assert levels[DELTA_M_LABEL] == pytest.approx(float(ds["delta_m"]))
+    assert rf"$\delta_c$ = {with_unit('25.6', 'deg')} (paper {with_unit('25.6', 'deg')})" \
+        in note_text(total)
+    assert phase.get_title() == f"FP2, $m_{{z2}}$ = 22.7 {unit_text('rad-3')}, " \
+                                f"$w_{{y2}}$ = 60 {unit_text('m s-1')}"
 
 
 def test_fig12_second_row_for_the_run_below_the_model_threshold(tmp_path, drawn):
@@ -318,10 +336,11 @@ def test_fig12_second_row_for_the_run_below_the_model_threshold(tmp_path, drawn)
     axes = visible_axes(drawn[0])
     assert len(axes) == 4
     assert [ax.get_title(loc="left") for ax in axes] == ["(a)", "(b)", "(c)", "(d)"]
-    assert axes[2].get_title() == ("FP2, $m_{z2}$ = 21.5 rad⁻³, $w_{y2}$ = 60 m/s\n"
+    assert axes[2].get_title() == (f"FP2, $m_{{z2}}$ = 21.5 {unit_text('rad-3')}, "
+                                   f"$w_{{y2}}$ = 60 {unit_text('m s-1')}\n"
                                    "(just below this model's threshold)")
-    levels = [line.get_label() for line in axes[3].get_lines()]
-    assert r"$\delta_c$ = 26.2°" in levels               # no paper value beside it
+    values = note_text(axes[3]).splitlines()
+    assert rf"$\delta_c$ = {with_unit('26.2', 'deg')}" in values   # no paper value beside it
 
 
 def test_fig12_refuses_missing_total_angle(tmp_path):
@@ -366,9 +385,9 @@ def test_failed_values_get_their_own_mark_and_legend_entry_only_when_present(tmp
     assert "diverged (mark at top)" not in lines        # this sequence diverges nowhere
     cloud = lines["failed: samples before the solver stopped"]
     assert set(np.unique(cloud.get_xdata())) == set(failed)
-    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    legend = legend_texts(drawn[0])
     assert FAILED_MARK in legend and "failed: samples before the solver stopped" in legend
-    legend = [t.get_text() for t in clean.get_legend().get_texts()]
+    legend = legend_texts(drawn[1])
     assert FAILED_MARK not in labelled_lines(clean) and not any("solver" in t for t in legend)
 
 
@@ -383,9 +402,8 @@ def test_grid_shares_the_failure_mark_and_names_a_threshold_lost_to_it(tmp_path,
     shared = [t.get_text() for t in fig.legends[0].get_texts()]
     assert FAILED_MARK in shared and "diverged (mark at top)" in shared
     panel_b = visible_axes(fig)[1]
-    assert "no critical $m_{z2}$: lost to a solver failure" in \
-        panel_b.get_legend_handles_labels()[1]
-    assert "no critical $m_{z2}$ in the bracket" not in panel_b.get_legend_handles_labels()[1]
+    assert "no critical $m_{z2}$: lost to a solver failure" in note_text(panel_b)
+    assert "no critical $m_{z2}$ in the bracket" not in note_text(panel_b)
 
 
 def test_fig12_marks_how_the_run_stopped(tmp_path, drawn):

@@ -7,8 +7,9 @@ writes ``<base>.png`` and ``<base>.svg`` (and, for Table 3, ``<base>.csv`` and
 
 from .critical import critical_trajectory
 from .equilibrium import equilibrium_branches
-from .hopf import hopf_analysis, limit_cycle_portrait
+from .hopf import hopf_analysis
 from .phase import phase_portraits
+from .portrait import limit_cycle_portrait
 from .sequences import (damping_moment_sequences, density_sequence, static_moment_sequences,
                         wind_density_sequences, wind_sequence)
 from .table3 import table3_comparison

@@ -5,33 +5,47 @@ both equilibrium angles δ1* and δ2* [deg] against the wind speed [m/s]: solid 
 the angle the wind acts on (δ1 for w_y2, δ2 for w_z2), dashed for the cross-coupled
 one.  The legend, below each panel, gives the least-squares slope through the origin
 of every curve [deg/(m/s)].
+
+The w_y2 and w_z2 branches mirror each other, so their curves lie on top of each other.
+Each curve keeps its own look where they do: w_y2 a broad line with squares, w_z2 a
+thin line with circles placed between the squares; and a note in the panel names every
+pair of curves that coincide at the panel's scale (differ by less than
+:data:`COINCIDE_FRACTION` of the angle axis) and by how much they differ at most.
+Units are the datasets' own (``units`` of ``wind``, ``delta1_eq``, ``slope``).
 """
 
 from __future__ import annotations
 
 import os
 
+import numpy as np
 import xarray as xr
 
-from . import style
+from . import legend, style
+from .labels import axis_label, unit_text
+from .quantity import DEGREE, quantity
 
 __all__ = ["equilibrium_branches", "format_slope"]
 
 REQUIRED = ("wind", "delta1_eq", "delta2_eq", "slope",
             "attrs:feature_point", "attrs:wind_component")
 
-#: Wind component -> (the angle it acts on, its mathtext symbol, its line style).  The
-#: w_y2 and w_z2 branches mirror each other, so w_y2 is drawn as a broad band and w_z2
-#: as a thin marked line on top of it: both stay visible where they coincide.
+#: Wind component -> (the angle it acts on, its mathtext symbol, its line style, the
+#: first marked point as a fraction of the marker spacing).  The w_y2 and w_z2 branches
+#: mirror each other, so w_y2 is drawn as a broad line with squares and w_z2 as a thin
+#: line with circles between them: both stay visible where they coincide.
 COMPONENTS = {
-    "wy2": ("delta1", r"$w_{y2}$", {"color": style.OKABE_ITO[0], "lw": 2.2, "zorder": 2}),
+    "wy2": ("delta1", r"$w_{y2}$", {"color": style.OKABE_ITO[0], "lw": 2.2, "zorder": 2,
+                                    "marker": "s", "ms": 4.0}, 0.0),
     "wz2": ("delta2", r"$w_{z2}$", {"color": style.OKABE_ITO[1], "lw": 0.9, "zorder": 3,
-                                    "marker": "o", "mfc": "white", "ms": 3.5}),
+                                    "marker": "o", "mfc": "white", "ms": 3.5}, 0.5),
 }
 ANGLE_SYMBOL = {"delta1": r"$\delta_1^*$", "delta2": r"$\delta_2^*$"}
 
-PANEL_HEIGHT = 3.2  # [inch]
+PANEL_HEIGHT = 3.4  # [inch]
 MARKERS_PER_CURVE = 10
+#: Two curves closer than this fraction of the angle axis everywhere are said to coincide.
+COINCIDE_FRACTION = 0.01
 
 
 def format_slope(k: float) -> str:
@@ -52,28 +66,48 @@ def _group(datasets: list[xr.Dataset]) -> dict[str, list[xr.Dataset]]:
             for fp in sorted(groups, key=style.feature_point_key)}
 
 
-def _draw_branch(ax, ds: xr.Dataset) -> None:
-    """δ1* and δ2* [deg] of one branch against its wind speed [m/s]."""
+def _curve_name(angle: str, symbol: str) -> str:
+    return f"{ANGLE_SYMBOL[angle]} ({symbol})"
+
+
+def _draw_branch(ax, ds: xr.Dataset) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """δ1* and δ2* [deg] of one branch against its wind speed [m/s]; returns each curve
+    as (name, wind, angle)."""
     component = ds.attrs["wind_component"]
-    acted, symbol, line = COMPONENTS[component]
-    markevery = max(1, ds.sizes["wind"] // MARKERS_PER_CURVE)
+    acted, symbol, line, first = COMPONENTS[component]
+    step = max(2, ds.sizes["wind"] // MARKERS_PER_CURVE)     # at least 2: room between
+    markevery = (int(first * step), step)
+    curves = []
     for angle in ("delta1", "delta2"):
         slope = float(ds.slope.sel(angle=angle))
-        ax.plot(ds.wind, ds[f"{angle}_eq"], linestyle="-" if angle == acted else "--",
+        wind = ds["wind"].values.astype(float)
+        value = ds[f"{angle}_eq"].values.astype(float)
+        ax.plot(wind, value, linestyle="-" if angle == acted else "--",
                 markevery=markevery, **line,
-                label=f"{ANGLE_SYMBOL[angle]}, {symbol}: {format_slope(slope)}")
+                label=f"{_curve_name(angle, symbol)}: {format_slope(slope)}")
+        curves.append((_curve_name(angle, symbol), wind, value))
+    return curves
 
 
 def _draw_panel(ax, fp: str, group: list[xr.Dataset]) -> None:
-    """All branches of one feature point, with axis labels and legend."""
+    """All branches of one feature point, with axis labels, legend and the note of the
+    curves that coincide."""
+    curves = []
     for ds in group:
-        _draw_branch(ax, ds)
+        curves += _draw_branch(ax, ds)
     ax.axhline(0.0, color="0.5", lw=0.5, zorder=0)
-    ax.set_xlabel("wind speed [m/s]")
-    ax.set_ylabel("equilibrium angle of attack [deg]")
+    first = group[0]
+    angle_units = first["delta1_eq"].attrs.get("units", DEGREE)
+    ax.set_xlabel(axis_label("wind speed", "", first["wind"].attrs.get("units", "m s-1")))
+    ax.set_ylabel(axis_label("equilibrium angle of attack", "", angle_units))
     ax.set_title(fp)
+    slope_units = unit_text(first["slope"].attrs.get("units", ""))
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.17), ncols=2,
-              title="fitted slope [deg/(m/s)]", title_fontsize="small")
+              title="fitted slope" + (f" [{slope_units}]" if slope_units else ""),
+              title_fontsize="small")
+    pairs = legend.coinciding_curves(curves, COINCIDE_FRACTION)
+    legend.note(ax, [f"{a}, {b}: coincide within {quantity(d, angle_units, 2)}"
+                     for a, b, d in pairs], "lower left")
 
 
 def _validate(datasets: list[xr.Dataset]) -> None:

@@ -2,25 +2,38 @@
 
 A projection sequence (paper §4.2) shows, for every value of a swept parameter (x
 axis, in the parameter's unit), the samples of one state component — δ1 [deg] —
-taken at a fixed interval after the transient (y axis): one point where the motion
-settles, a vertical spread where it keeps oscillating.  Samples are coloured by the
-class the study gave the run (settled / oscillating / diverged / failed); a run that
-diverged gets a triangle at the top of the panel, since its samples stop (NaN) at
-divergence, and a run the solver could not finish (class ``failed``: step size
+taken at a fixed interval in the sampling window after the transient (y axis): one
+point where the motion has settled, a vertical spread where it has not.  Samples are
+coloured by the class the study gave the run, named for what it measures: *settled in
+the window* (half-range of the samples at most the settle tolerance), *not settled in
+the window* (bounded, wider; the study's ``oscillating``), diverged, failed.  "Not
+settled" is not "unstable": a stable equilibrium approached slowly is not settled at
+the end of a 7-s run.  Where the hopf analysis of the same case is among the inputs
+(Figs. 6, 8), the densities at which the equilibrium is linearly stable (every
+Re λ < 0) are shaded, so the two can be told apart.
+
+A run that diverged gets a triangle at the top of the panel, since its samples stop
+(NaN) at divergence, and a run the solver could not finish (class ``failed``: step size
 underflow or ``max_steps``; neither bounded nor divergent) a black cross there, its
-samples before the stop in grey.  Each mark has a legend entry only when present.
-Poincaré-section crossings, where the Dataset has them, are drawn as open grey rings.
+samples before the stop in grey.  Poincaré-section crossings, where the Dataset has
+them, are drawn as open grey rings.
 
 Marks on the sequence:
 
 * grey dashed lines (and bands): the refined brackets where the class changes
-  (``transition_lower`` .. ``transition_upper``); none if the sequence never changes;
+  (``transition_lower`` .. ``transition_upper``);
 * Figs. 6 and 8: the Hopf point of the equilibrium from its eigenvalues (hopf study,
   matched to the sequence by case name) and the paper's ρ ≈ 0.5 kg/m³ (dotted);
 * Figs. 10 and 11: the critical value found by bisection (threshold study, matched by
-  panel and swept parameter), the range of that value over the 16 sign patterns of the
-  initial state (light band), and the paper's value (dotted); a critical value lost to
-  a solver failure is said so in the legend.
+  panel and swept parameter), the range of that value over the sign patterns of the
+  initial state (light band), and the paper's value (dotted).
+
+Each figure has one legend, of the marks drawn in it; the values of the marks of each
+panel (where the class changes, the Hopf point, the critical value, the paper's value)
+and what a panel lacks (no class change, no Hopf point, a critical value lost to a
+solver failure) are in a note beside that panel.  A panel whose samples span less than
+0.01 of their unit is ticked in an explicit power of ten with the band's width in the
+axis label (:mod:`dualspin.figures.ticks`).
 
 Inputs are study Datasets in any order: projection sequences (variable
 ``projection``), hopf analyses (``hopf_density``) and thresholds (``critical`` over
@@ -34,15 +47,17 @@ import os
 
 import numpy as np
 import xarray as xr
-from matplotlib.lines import Line2D
 
-from . import style
+from . import legend, style
+from .hopf import growth_rate, stable_intervals
 from .labels import (COMPONENT_NAMES, FIELD_SYMBOLS, axis_label, case_wind, fixed_conditions,
-                     fmt, paper_value, symbol_tex, unit_text)
+                     paper_value, symbol_tex)
+from .quantity import DEGREE, duration_units, quantity, times_ten, with_unit
+from .ticks import band_axis
 
 __all__ = ["density_sequence", "wind_density_sequences", "wind_sequence",
            "static_moment_sequences", "damping_moment_sequences", "split_inputs",
-           "match_hopf", "panel_thresholds"]
+           "match_hopf", "panel_thresholds", "class_labels", "CLASS_NAMES"]
 
 REQUIRED = ("value", "projection", "status", "attrs:parameter")
 THRESHOLD_REQUIRED = ("critical",)
@@ -50,9 +65,9 @@ THRESHOLD_REQUIRED = ("critical",)
 DEFAULT_STATUS = {0: "settled", 1: "oscillating", 2: "diverged", 3: "failed"}
 STATUS_COLOURS = {"settled": style.OKABE_ITO[0], "oscillating": style.OKABE_ITO[2],
                   "diverged": style.OKABE_ITO[1], "failed": style.REFERENCE_GREY}
-#: Legend labels of the point clouds of stopped runs, by class.
-STOPPED_LABELS = {"diverged": "diverged: samples before divergence",
-                  "failed": "failed: samples before the solver stopped"}
+#: The study's class names as the figures say them: what the class measures.
+CLASS_NAMES = {"settled": "settled", "oscillating": "not settled", "diverged": "diverged",
+               "failed": "solver failure"}
 #: The marks at the top of the panel for stopped runs: label, marker, colour.
 TOP_MARKS = {"diverged": ("diverged (mark at top)", "v", style.OKABE_ITO[1]),
              "failed": ("solver failure, neither bounded nor divergent (mark at top)", "X",
@@ -60,6 +75,15 @@ TOP_MARKS = {"diverged": ("diverged (mark at top)", "v", style.OKABE_ITO[1]),
 MARK_COLOUR = style.OKABE_ITO[3]
 PAPER_LINE = {"color": "black", "linestyle": ":", "lw": 1.1, "zorder": 4}
 TRANSITION_LINE = {"color": "0.3", "linestyle": "--", "lw": 0.7, "zorder": 2}
+STABLE_BAND = {"color": style.OKABE_ITO[5], "alpha": 0.16, "lw": 0, "zorder": 0}
+
+#: Legend labels of the marks (the same on every panel; values go into the notes).
+SECTION_LABEL = "Poincaré-section crossings (maxima)"
+TRANSITION_LABEL = "class change (refined bracket)"
+STABLE_LABEL = "equilibrium linearly stable: every Re λ < 0 (hopf study)"
+HOPF_LABEL = "Hopf point from the eigenvalues (hopf study)"
+CRITICAL_LABEL = "critical value by bisection (threshold study)"
+PAPER_LABEL = "paper's value"
 
 #: Field -> the quantity's name on the x axis (the Dataset's long_name otherwise).
 PARAMETER_NAMES = {"density": "air density", "wy2": "vertical wind speed",
@@ -68,9 +92,6 @@ PARAMETER_NAMES = {"density": "air density", "wy2": "vertical wind speed",
 #: The paper's claim of the Hopf point read from its Fig. 6.
 PAPER_HOPF_CLAIM = "hopf.rho"
 
-#: Legend labels of the markers that mean the same on every panel.
-GENERIC_LABELS = (*STOPPED_LABELS.values(), *(mark[0] for mark in TOP_MARKS.values()),
-                  "Poincaré-section crossings")
 OUTSIDE = ", off the axis"
 X_MARGIN = 0.03               # of the swept range, on each side
 
@@ -166,7 +187,41 @@ def _finite(value) -> float:
     return v if math.isfinite(v) else math.nan
 
 
-# ----------------------------------------------------------------- drawing
+def _window_text(ds: xr.Dataset) -> str:
+    """``t = 3.5–7 s``: the sampling window (sample times, else transient..duration)."""
+    if "sample_time" in ds.variables:
+        t = np.asarray(ds["sample_time"].values, float)
+        t = t[np.isfinite(t)]
+        lo, hi = (float(t.min()), float(t.max())) if t.size else (math.nan, math.nan)
+        units = duration_units(ds["sample_time"].attrs.get("units"))
+    else:
+        lo, hi = _finite(ds.attrs.get("transient")), _finite(ds.attrs.get("duration"))
+        units = "s"
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        return ""
+    return f"t = {lo:.4g}–{with_unit(f'{hi:.4g}', units)}"
+
+
+def class_labels(ds: xr.Dataset) -> dict[str, str]:
+    """Study class -> legend text saying what it measures, e.g. ``not settled in the
+    window t = 3.5–7 s: half-range of δ1 > 0.01 deg`` (the settle tolerance is the
+    attribute ``settle_tolerance_deg``; without it the criterion is left out)."""
+    window = _window_text(ds)
+    where = f" in the window {window}" if window else " in the sampling window"
+    tol = _finite(ds.attrs.get("settle_tolerance_deg"))
+    _, symbol = COMPONENT_NAMES.get(str(ds.attrs.get("component", "delta1")), ("", ""))
+
+    def criterion(relation: str) -> str:
+        if not math.isfinite(tol):
+            return ""
+        return f": half-range of {symbol or 'the samples'} {relation} " \
+               f"{with_unit(f'{tol:g}', DEGREE)}"
+
+    return {"settled": f"settled{where}{criterion('≤')}",
+            "oscillating": f"not settled{where}{criterion('>')}",
+            "diverged": "diverged: samples before divergence",
+            "failed": "failed: samples before the solver stopped"}
+
 
 def _matrix(ds: xr.Dataset, name: str) -> np.ndarray:
     """Variable ``name`` as a float array (value, other), other flattened."""
@@ -176,12 +231,15 @@ def _matrix(ds: xr.Dataset, name: str) -> np.ndarray:
     return values.reshape(ds.sizes["value"], -1)
 
 
-def _draw_cloud(ax, ds: xr.Dataset, names: dict[int, str]) -> None:
-    """The sampled projection of every value, coloured by status, and the divergence marks."""
+def _draw_cloud(ax, ds: xr.Dataset, names: dict[int, str]) -> np.ndarray:
+    """The sampled projection of every value, coloured by class, and the top marks of
+    stopped runs.  Returns every sample drawn on the y axis (for its scale)."""
     x = ds["value"].values.astype(float)
     y = _matrix(ds, "projection")
     status = np.asarray(ds["status"].values).astype(int).ravel()
+    labels = class_labels(ds)
     n_points = int(np.isfinite(y).sum())
+    drawn = [y[np.isfinite(x)].ravel()]
     if "section" in ds.variables:
         sec = _matrix(ds, "section")
         xs, ys = np.repeat(x, sec.shape[1]), sec.ravel()
@@ -189,7 +247,8 @@ def _draw_cloud(ax, ds: xr.Dataset, names: dict[int, str]) -> None:
         if ok.any():
             ax.plot(xs[ok], ys[ok], linestyle="none", marker="o", ms=2.2, mfc="none",
                     mec=style.REFERENCE_GREY, mew=0.4, zorder=2,
-                    rasterized=ok.sum() > RASTER_POINTS, label="Poincaré-section crossings")
+                    rasterized=ok.sum() > RASTER_POINTS, label=SECTION_LABEL)
+            drawn.append(ys[ok])
     for code, name in names.items():
         sel = status == code
         if not sel.any():
@@ -199,19 +258,26 @@ def _draw_cloud(ax, ds: xr.Dataset, names: dict[int, str]) -> None:
         if ok.any():
             ax.plot(xs[ok], ys[ok], linestyle="none", marker="o", ms=1.3, mew=0,
                     color=STATUS_COLOURS.get(name, "black"), zorder=3,
-                    label=STOPPED_LABELS.get(name, name), rasterized=n_points > RASTER_POINTS)
+                    label=labels.get(name, name), rasterized=n_points > RASTER_POINTS)
     for name, (label, marker, colour) in TOP_MARKS.items():
         sel = np.isin(status, [c for c, n in names.items() if n == name]) & np.isfinite(x)
         if sel.any():
             ax.plot(x[sel], np.full(int(sel.sum()), 0.965), transform=ax.get_xaxis_transform(),
                     linestyle="none", marker=marker, ms=3.0, mew=0, zorder=5, color=colour,
                     label=label)
+    return np.concatenate(drawn)
 
 
-def _draw_transitions(ax, ds: xr.Dataset, names: dict[int, str], unit: str) -> None:
-    """Grey band and dashed line at every bracket where the status changes."""
+def _class_name(names: dict[int, str], code) -> str:
+    name = names.get(code, str(code))
+    return CLASS_NAMES.get(name, name)
+
+
+def _draw_transitions(ax, ds: xr.Dataset, names: dict[int, str], units: str) -> list[str]:
+    """Grey band and dashed line at every bracket where the class changes; the note
+    lines naming each change and where it is."""
     if "transition_lower" not in ds.variables or "transition_upper" not in ds.variables:
-        return
+        return []
     lower = np.atleast_1d(ds["transition_lower"].values).astype(float)
     upper = np.atleast_1d(ds["transition_upper"].values).astype(float)
     n = lower.size
@@ -219,20 +285,22 @@ def _draw_transitions(ax, ds: xr.Dataset, names: dict[int, str], unit: str) -> N
         if "transition_from" in ds.variables else [None] * n
     end = [int(v) for v in np.atleast_1d(ds["transition_to"].values)] \
         if "transition_to" in ds.variables else [None] * n
-    if not np.isfinite(lower).any():
-        ax.plot([], [], label="no change of class over the sweep", **TRANSITION_LINE)
-    labelled = 0
-    for lo, hi, a, b in zip(lower, upper, start, end):
-        if not (math.isfinite(lo) and math.isfinite(hi)):
-            continue
+    found = [(lo, hi, a, b) for lo, hi, a, b in zip(lower, upper, start, end)
+             if math.isfinite(lo) and math.isfinite(hi)]
+    if not found:
+        return ["no change of class over the sweep"]
+    lines = []
+    for k, (lo, hi, a, b) in enumerate(found):
         ax.axvspan(lo, hi, color="0.6", alpha=0.3, lw=0, zorder=1)
-        label = None
-        if labelled < MAX_LABELLED_TRANSITIONS:
-            change = (f"{names.get(a, a)} → {names.get(b, b)}" if a is not None and b is not None
-                      else "status change")
-            label = f"{change} at {fmt((lo + hi) / 2)}" + (f" {unit}" if unit else "")
-            labelled += 1
-        ax.axvline((lo + hi) / 2, label=label, **TRANSITION_LINE)
+        ax.axvline((lo + hi) / 2, label=TRANSITION_LABEL if k == 0 else None,
+                   **TRANSITION_LINE)
+        if k < MAX_LABELLED_TRANSITIONS:
+            change = (f"{_class_name(names, a)} → {_class_name(names, b)}"
+                      if a is not None and b is not None else "class change")
+            lines.append(f"{change} at {quantity((lo + hi) / 2, units)}")
+    if len(found) > MAX_LABELLED_TRANSITIONS:
+        lines.append(f"and {len(found) - MAX_LABELLED_TRANSITIONS} more class changes")
+    return lines
 
 
 def _where(x: float, span: tuple[float, float]) -> str:
@@ -241,28 +309,46 @@ def _where(x: float, span: tuple[float, float]) -> str:
     return OUTSIDE if math.isfinite(lo) and not lo <= x <= hi else ""
 
 
-def _draw_hopf(ax, hopf: xr.Dataset | None, span: tuple[float, float]) -> None:
-    """The Hopf point of the equilibrium (from its eigenvalues) and the paper's reading."""
-    if hopf is not None:
+def _draw_stability(ax, hopf: xr.Dataset) -> None:
+    """Shade the densities where the equilibrium of ``hopf`` is linearly stable."""
+    if "density" not in hopf.variables or "eig_real" not in hopf.variables:
+        return
+    intervals = stable_intervals(hopf["density"].values.astype(float), growth_rate(hopf))
+    for k, (lo, hi) in enumerate(intervals):
+        ax.axvspan(lo, hi, label=STABLE_LABEL if k == 0 else None, **STABLE_BAND)
+
+
+def _draw_hopf(ax, hopf: xr.Dataset | None, span: tuple[float, float]) -> list[str]:
+    """The stable densities, the Hopf point of the equilibrium (from its eigenvalues) and
+    the paper's reading; the note lines with their values."""
+    lines = []
+    density = FIELD_SYMBOLS["density"][1]
+    if hopf is None:
+        lines.append("no hopf analysis of this case among the inputs")
+    else:
+        _draw_stability(ax, hopf)
         rho = _finite(hopf["hopf_density"].values) if "hopf_density" in hopf.variables \
             else math.nan
         kind = str(hopf.attrs.get("criticality", "")).strip()
         if math.isfinite(rho):
-            ax.axvline(rho, color=MARK_COLOUR, lw=1.2, zorder=4,
-                       label=f"Hopf point from the eigenvalues: ρ = {fmt(rho, 3)} kg/m³"
-                             + (f", {kind}" if kind else "") + _where(rho, span))
+            ax.axvline(rho, color=MARK_COLOUR, lw=1.2, zorder=4, label=HOPF_LABEL)
+            lines.append(f"Hopf point ρ = {quantity(rho, density, 3)}"
+                         + (f", {kind}" if kind else "") + _where(rho, span))
         else:
-            ax.plot([], [], color=MARK_COLOUR, lw=1.2,
-                    label="no Hopf point on the equilibrium branch")
+            lines.append("no Hopf point on the equilibrium branch")
     paper = paper_value(PAPER_HOPF_CLAIM)
     if math.isfinite(paper):
-        ax.axvline(paper, label=f"paper: Hopf point at ρ ≈ {paper:g} kg/m³"
-                   + _where(paper, span), **PAPER_LINE)
+        ax.axvline(paper, label=PAPER_LABEL, **PAPER_LINE)
+        lines.append(f"paper: Hopf point at ρ ≈ {quantity(paper, density, 6)}"
+                     + _where(paper, span))
+    return lines
 
 
-def _draw_thresholds(ax, marks, symbol: str, unit: str, span: tuple[float, float]) -> None:
-    """Critical values by bisection (with their sign-pattern range) and the paper's."""
-    suffix = f" {unit}" if unit else ""
+def _draw_thresholds(ax, marks, symbol: str, units: str,
+                     span: tuple[float, float]) -> list[str]:
+    """Critical values by bisection (with their sign-pattern range) and the paper's;
+    the note lines with their values."""
+    lines = []
     for ds, i in marks:
         crit = _finite(ds["critical"].values[i])
         if "critical_by_sign" in ds.variables:
@@ -270,27 +356,33 @@ def _draw_thresholds(ax, marks, symbol: str, unit: str, span: tuple[float, float
             by_sign = by_sign[np.isfinite(by_sign)]
             if by_sign.size and np.ptp(by_sign) > 0:
                 ax.axvspan(by_sign.min(), by_sign.max(), color=MARK_COLOUR, alpha=0.13, lw=0,
-                           zorder=1, label="range over the initial-state sign patterns")
+                           zorder=1, label="critical value over the sign patterns of the "
+                                           "initial state")
+                lines.append(f"over the {by_sign.size} sign patterns: "
+                             f"{times_ten(by_sign.min(), 4)} to "
+                             f"{quantity(by_sign.max(), units)}")
         if "critical_lower" in ds.variables and "critical_upper" in ds.variables:
             lo, hi = _finite(ds["critical_lower"].values[i]), _finite(ds["critical_upper"].values[i])
             if math.isfinite(lo) and math.isfinite(hi):
                 ax.axvspan(lo, hi, color=MARK_COLOUR, alpha=0.35, lw=0, zorder=1)
         if math.isfinite(crit):
             end = _finite(ds["end_time"].values[i]) if "end_time" in ds.variables else math.nan
-            note = f" to {end:g} s" if math.isfinite(end) else ""
-            ax.axvline(crit, color=MARK_COLOUR, lw=1.2, zorder=4,
-                       label=f"critical {symbol} = {fmt(crit)}{suffix}, bisection{note}"
-                             + _where(crit, span))
+            unit_t = duration_units(ds["end_time"].attrs.get("units")
+                                    if "end_time" in ds.variables else None)
+            note = f", bisection to {with_unit(f'{end:g}', unit_t)}" if math.isfinite(end) else ""
+            ax.axvline(crit, color=MARK_COLOUR, lw=1.2, zorder=4, label=CRITICAL_LABEL)
+            lines.insert(0, f"critical {symbol} = {quantity(crit, units)}{note}"
+                         + _where(crit, span))
         elif _search_failed(ds, i):
-            ax.plot([], [], color=MARK_COLOUR, lw=1.2,
-                    label=f"no critical {symbol}: lost to a solver failure")
+            lines.insert(0, f"no critical {symbol}: lost to a solver failure")
         else:
-            ax.plot([], [], color=MARK_COLOUR, lw=1.2, label=f"no critical {symbol} in the bracket")
+            lines.insert(0, f"no critical {symbol} in the bracket")
         claims = _strings(ds, "claim_id", ds.sizes["variant"], "")
         paper = paper_value(claims[i]) if claims[i] else math.nan
         if math.isfinite(paper):
-            ax.axvline(paper, label=f"paper: {paper:g}{suffix}" + _where(paper, span),
-                       **PAPER_LINE)
+            ax.axvline(paper, label=PAPER_LABEL, **PAPER_LINE)
+            lines.append(f"paper: {quantity(paper, units, 6)}" + _where(paper, span))
+    return lines
 
 
 def _search_failed(ds: xr.Dataset, i: int) -> bool:
@@ -305,49 +397,6 @@ def _search_failed(ds: xr.Dataset, i: int) -> bool:
     return bool(codes) and int(np.atleast_1d(var.values)[i]) in codes
 
 
-def _is_generic(label: str) -> bool:
-    """Whether a legend label means the same on every panel (status classes, markers)."""
-    return label in STATUS_COLOURS or label in GENERIC_LABELS
-
-
-def _legend(ax, where: str, *, specific_only: bool = False) -> None:
-    """The panel's legend, below it (``below``) or to its right (``right``); with
-    ``specific_only`` only the entries that differ between panels (marks, values)."""
-    handles, labels = ax.get_legend_handles_labels()
-    unique = {lab: h for lab, h in zip(labels, handles)
-              if not (specific_only and _is_generic(lab))}
-    if not unique:
-        return
-    handles = [_legend_handle(h) for h in unique.values()]
-    if where == "right":
-        ax.legend(handles, list(unique), loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    else:
-        ax.legend(handles, list(unique), loc="upper center", bbox_to_anchor=(0.5, -0.2),
-                  ncols=1 if specific_only else 2)
-
-
-def _shared_legend(fig, axes) -> None:
-    """One legend below the figure for the entries common to all panels."""
-    unique = {}
-    for ax in axes:
-        for h, lab in zip(*ax.get_legend_handles_labels()):
-            if _is_generic(lab):
-                unique.setdefault(lab, h)
-    if unique:
-        fig.legend([_legend_handle(h) for h in unique.values()], list(unique),
-                   loc="outside lower center", ncols=min(4, len(unique)))
-
-
-def _legend_handle(handle):
-    """Point-cloud handles drawn with a readable marker size in the legend."""
-    if isinstance(handle, Line2D) and handle.get_linestyle() in ("None", "none", "") \
-            and handle.get_markersize() < 2.5:
-        return Line2D([], [], linestyle="none", marker=handle.get_marker(), ms=4,
-                      color=handle.get_color(), mfc=handle.get_markerfacecolor(),
-                      mec=handle.get_markeredgecolor(), label=handle.get_label())
-    return handle
-
-
 def _panel_letter(ax, ds: xr.Dataset, index: int) -> None:
     """``(a)``.. from the Dataset's ``panel`` attribute, else from its position."""
     letter = str(ds.attrs.get("panel", "")).strip() or chr(ord("a") + index)
@@ -355,8 +404,9 @@ def _panel_letter(ax, ds: xr.Dataset, index: int) -> None:
 
 
 def _draw_panel(ax, ds: xr.Dataset, *, hopf=None, mark_hopf=False, thresholds=(),
-                xlabel=True) -> None:
-    """One projection sequence with its marks, axis labels and title."""
+                xlabel=True) -> list[str]:
+    """One projection sequence with its marks, axis labels and title; returns the
+    panel's note lines (the values of its marks, what it lacks)."""
     parameter = ds.attrs["parameter"]
     known_symbol, known_unit = FIELD_SYMBOLS.get(parameter, ("", ""))
     symbol = symbol_tex(str(ds.attrs.get("parameter_symbol", ""))) or known_symbol or parameter
@@ -365,12 +415,12 @@ def _draw_panel(ax, ds: xr.Dataset, *, hopf=None, mark_hopf=False, thresholds=()
     values = ds["value"].values.astype(float)
     finite = values[np.isfinite(values)]
     span = (float(finite.min()), float(finite.max())) if finite.size else (math.nan, math.nan)
-    _draw_cloud(ax, ds, names)
-    _draw_transitions(ax, ds, names, unit_text(units))
+    samples = _draw_cloud(ax, ds, names)
+    lines = _draw_transitions(ax, ds, names, units)
     if mark_hopf:
-        _draw_hopf(ax, hopf, span)
+        lines += _draw_hopf(ax, hopf, span)
     if thresholds:
-        _draw_thresholds(ax, thresholds, symbol, unit_text(units), span)
+        lines += _draw_thresholds(ax, thresholds, symbol, units, span)
     if span[1] > span[0]:
         margin = X_MARGIN * (span[1] - span[0])
         ax.set_xlim(span[0] - margin, span[1] + margin)
@@ -379,14 +429,15 @@ def _draw_panel(ax, ds: xr.Dataset, *, hopf=None, mark_hopf=False, thresholds=()
     name = PARAMETER_NAMES.get(parameter, ds["value"].attrs.get("long_name", parameter))
     if xlabel:
         ax.set_xlabel(axis_label(name, symbol, units))
-    ax.set_ylabel(axis_label(f"sampled {what}", comp_symbol,
-                             ds["projection"].attrs.get("units", "deg")))
+    band_axis(ax, samples, f"sampled {what} {comp_symbol}".strip(),
+              ds["projection"].attrs.get("units", DEGREE))
     fp = str(ds.attrs.get("feature_point", "")).strip()
     title = [fp, fixed_conditions(ds.attrs, parameter)]
     cubic = [ds.attrs.get(f) for f in ("cm_alpha3", "cm_q3") if f != parameter]
     if len(cubic) == 2 and all(_finite(c) == 0.0 for c in cubic):
         title.append("linear aerodynamics")
     ax.set_title(", ".join(p for p in title if p))
+    return lines
 
 
 def _by_panel(sequences: list[xr.Dataset]) -> list[xr.Dataset]:
@@ -397,16 +448,17 @@ def _by_panel(sequences: list[xr.Dataset]) -> list[xr.Dataset]:
 
 
 def _single(datasets, out_base, who: str, *, mark_hopf: bool) -> None:
-    """One full-width panel per sequence, stacked (Figs. 6 and 9)."""
+    """One full-width panel per sequence, stacked (Figs. 6 and 9), one legend below."""
     sequences, hopf, _ = split_inputs(datasets, who)
     with style.styled():
         fig = style.new_figure(SINGLE_PANEL[0], SINGLE_PANEL[1] * len(sequences))
         axes = fig.subplots(len(sequences), 1, squeeze=False).ravel()
         for k, (ax, ds) in enumerate(zip(axes, sequences)):
-            _draw_panel(ax, ds, hopf=match_hopf(ds, hopf), mark_hopf=mark_hopf)
-            _legend(ax, "below")
+            lines = _draw_panel(ax, ds, hopf=match_hopf(ds, hopf), mark_hopf=mark_hopf)
+            legend.note(ax, lines, "below")
             if len(sequences) > 1:
                 _panel_letter(ax, ds, k)
+        legend.figure_legend(fig, axes)
         style.save(fig, out_base)
 
 
@@ -423,12 +475,12 @@ def _grid(datasets, out_base, who: str) -> None:
                                GRID_PANEL_HEIGHT * nrows)
         axes = fig.subplots(nrows, ncols, squeeze=False).ravel()
         for k, (ax, ds) in enumerate(zip(axes, sequences)):
-            _draw_panel(ax, ds, thresholds=panel_thresholds(ds, thresholds))
-            _legend(ax, "below", specific_only=True)
+            lines = _draw_panel(ax, ds, thresholds=panel_thresholds(ds, thresholds))
+            legend.note(ax, lines, "below")
             _panel_letter(ax, ds, k)
         for ax in axes[len(sequences):]:
             ax.set_visible(False)
-        _shared_legend(fig, axes[:len(sequences)])
+        legend.figure_legend(fig, axes[:len(sequences)])
         style.save(fig, out_base)
 
 
@@ -437,8 +489,9 @@ def _grid(datasets, out_base, who: str) -> None:
 def density_sequence(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:
     """Fig. 6: δ1 [deg] sampled after the transient versus air density ρ [kg/m³] (FP1).
 
-    Inputs: the projection sequence(s) in ρ and, optionally, the hopf analyses; the Hopf
-    point of the matching analysis and the paper's ρ ≈ 0.5 kg/m³ are marked.  Writes
+    Inputs: the projection sequence(s) in ρ and, optionally, the hopf analyses; the
+    densities where the matching analysis finds the equilibrium linearly stable are
+    shaded, its Hopf point and the paper's ρ ≈ 0.5 kg/m³ marked.  Writes
     ``out_base.png`` and ``out_base.svg``.
     """
     _single(datasets, out_base, "density_sequence", mark_hopf=True)
@@ -446,7 +499,8 @@ def density_sequence(datasets: list[xr.Dataset], out_base: str | os.PathLike) ->
 
 def wind_density_sequences(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:
     """Fig. 8: the δ1–ρ sequence at w_y2 = 0, 20, 40 m/s, one row each (ordered by wind),
-    sharing the ρ axis, each with its Hopf point and the paper's.
+    sharing the ρ axis, each with its stable densities, its Hopf point and the paper's;
+    the values in a note to the right of each row, one legend below.
 
     Writes ``out_base.png`` and ``out_base.svg``.
     """
@@ -454,13 +508,14 @@ def wind_density_sequences(datasets: list[xr.Dataset], out_base: str | os.PathLi
     sequences, hopf, _ = split_inputs(datasets, who)
     sequences = sorted(sequences, key=_wind)
     with style.styled():
-        fig = style.new_figure(style.PAGE_WIDTH, STACKED_PANEL_HEIGHT * len(sequences))
+        fig = style.new_figure(style.PAGE_WIDTH, STACKED_PANEL_HEIGHT * len(sequences) + 0.6)
         axes = fig.subplots(len(sequences), 1, squeeze=False, sharex=True).ravel()
         for k, (ax, ds) in enumerate(zip(axes, sequences)):
-            _draw_panel(ax, ds, hopf=match_hopf(ds, hopf), mark_hopf=True,
-                        xlabel=k == len(sequences) - 1)
-            _legend(ax, "right")
+            lines = _draw_panel(ax, ds, hopf=match_hopf(ds, hopf), mark_hopf=True,
+                                xlabel=k == len(sequences) - 1)
+            legend.note(ax, lines, "right")
             style.panel_label(ax, k)
+        legend.figure_legend(fig, axes)
         style.save(fig, out_base)
 
 

@@ -3,10 +3,16 @@
 The table (CSV and Markdown) lists, for every wind case and oscillation mode, the
 real part [1/s] and the imaginary part [rad/s] of the upper eigenvalue of the pair,
 as printed in the paper and as reproduced, their difference (reproduced − paper),
-the tolerance and the verdict.  The figure places the same eigenvalues in the
-complex plane, one panel per feature point: paper values as large open markers,
-reproduced values as small filled markers of the same shape and colour, so that
-agreement shows as a dot inside its ring.
+the tolerance and the verdict.  The Markdown adds the paper's classification of each
+equilibrium (claims ``eig.<fp>.<case>.class``: a check whose value is 1 when the
+equilibrium is a stable focus), in words: ``stable focus: yes``.  The figure places the
+same eigenvalues in the complex plane, one panel per feature point: paper values as
+large open markers, reproduced values as small filled markers of the same shape and
+colour, so that agreement shows as a dot inside its ring.
+
+Units come from the table's ``unit`` column (CF strings, ``s-1`` and ``rad s-1``) and
+are shown, in the tolerances too, through
+:func:`~dualspin.figures.labels.unit_text`, so that each is spelled one way.
 """
 
 from __future__ import annotations
@@ -21,9 +27,11 @@ from matplotlib.ticker import MaxNLocator
 
 from ..io import InputError, atomic_path
 from . import style
+from .labels import unit_text
 from .phase import wind_label
 
-__all__ = ["table3_comparison", "eigenvalue_table", "parse_claim"]
+__all__ = ["table3_comparison", "eigenvalue_table", "parse_claim", "class_table",
+           "tolerance_text"]
 
 REQUIRED_COLUMNS = ("claim", "paper", "reproduced", "tolerance", "verdict")
 TABLE_COLUMNS = ["case", "mode", "part", "paper", "reproduced", "difference",
@@ -32,6 +40,12 @@ CLAIM_PATTERN = re.compile(r"^eig\.(?P<fp>[^.]+)\.(?P<case>[^.]+)\.mode(?P<mode>
                            r"\.(?P<part>re|im)$")
 WIND_TAG = re.compile(r"^(?:wy(?P<wy>[0-9mp]+))?(?:wz(?P<wz>[0-9mp]+))?$")
 CASE_MARKERS = ["o", "s", "D", "^", "v", "P", "h"]
+CLASS_PATTERN = re.compile(r"^eig\.(?P<fp>[^.]+)\.(?P<case>[^.]+)\.class$")
+TOLERANCE_PATTERN = re.compile(r"^(?P<sign>±)\s*(?P<value>\S+)\s+(?P<unit>.+)$")
+#: CF unit of each part, for a table without a ``unit`` column.
+PART_UNITS = {"re": "s-1", "im": "rad s-1"}
+#: The value of a class check -> what it says.
+CLASS_WORDS = {1.0: "yes", 0.0: "no"}
 
 PANEL_SIZE = (style.PAGE_WIDTH / 2, 2.9)  # [inch]
 
@@ -75,6 +89,8 @@ def eigenvalue_table(reproduction: pd.DataFrame) -> pd.DataFrame:
                           index=rows.index)
     paper = rows["paper"].astype(float)
     reproduced = rows["reproduced"].astype(float)
+    units = rows["unit"].fillna("").astype(str) if "unit" in rows.columns \
+        else parsed["part"].map(PART_UNITS)
     return pd.DataFrame({
         "case": parsed["fp"] + "_" + parsed["case"],
         "mode": parsed["mode"],
@@ -82,10 +98,44 @@ def eigenvalue_table(reproduction: pd.DataFrame) -> pd.DataFrame:
         "paper": paper,
         "reproduced": reproduced,
         "difference": reproduced - paper,
-        "tolerance": rows["tolerance"].fillna("").astype(str),
+        "tolerance": rows["tolerance"].fillna("").astype(str).map(tolerance_text),
         "verdict": rows["verdict"].fillna("").astype(str),
         "feature_point": parsed["fp"].str.upper(),
+        "unit": units.where(units != "", parsed["part"].map(PART_UNITS)),
     }).reset_index(drop=True)
+
+
+def tolerance_text(text: str) -> str:
+    """A tolerance of the reproduction table with its unit as the figures spell it:
+    ``±0.01 s-1`` -> ``±0.01 1/s``; ``±10 %`` and other forms unchanged."""
+    match = TOLERANCE_PATTERN.match(text.strip())
+    if match is None or match["unit"].strip() == "%":
+        return text
+    unit = unit_text(match["unit"])
+    return f"±{match['value']} {unit}".strip()
+
+
+def class_table(reproduction: pd.DataFrame) -> pd.DataFrame:
+    """The classification checks of ``reproduction`` (claims ``eig.<fp>.<case>.class``):
+    columns case, paper (``stable focus`` where the paper claims it, i.e. the row has a
+    tolerance, ``—`` for a case the paper does not give), reproduced (in words) and
+    verdict; empty if there are none."""
+    claims = reproduction["claim"].astype(str)
+    rows = reproduction[claims.str.match(CLASS_PATTERN.pattern)]
+    out = []
+    for _, row in rows.iterrows():
+        match = CLASS_PATTERN.match(str(row["claim"]))
+        try:
+            value = float(row["reproduced"])
+        except (TypeError, ValueError):
+            value = math.nan
+        said = CLASS_WORDS.get(value, "not computed" if math.isnan(value) else f"{value:g}")
+        claimed = str(row.get("tolerance", "") if pd.notna(row.get("tolerance", "")) else "")
+        out.append({"case": f"{match['fp']}_{match['case']}",
+                    "paper": "stable focus" if claimed.strip() else "—",
+                    "reproduced": f"stable focus: {said}",
+                    "verdict": str(row["verdict"]) if pd.notna(row["verdict"]) else ""})
+    return pd.DataFrame(out, columns=["case", "paper", "reproduced", "verdict"])
 
 
 #: Number format of each numeric Markdown column.
@@ -93,21 +143,38 @@ MARKDOWN_FORMATS = {"paper": "{:.4g}", "reproduced": "{:.4f}", "difference": "{:
 
 
 def _cell(column: str, value) -> str:
-    """One Markdown cell: numbers in the column's format, missing values as ``—``."""
+    """One Markdown cell: numbers in the column's format (fixed point where ``g`` would
+    give an exponent), missing values as ``—``."""
     if column not in MARKDOWN_FORMATS:
         return str(value) or "—"
-    return "—" if math.isnan(value) else MARKDOWN_FORMATS[column].format(value)
+    if math.isnan(value):
+        return "—"
+    text = MARKDOWN_FORMATS[column].format(value)
+    return f"{value:.6f}" if "e" in text else text
 
 
-def _markdown(table: pd.DataFrame) -> str:
-    """Table 3 as a Markdown table followed by a note on units."""
+def _part_unit(table: pd.DataFrame, part: str) -> str:
+    """The display unit of the ``part`` rows (their first ``unit``)."""
+    units = table.loc[table["part"] == part, "unit"] if "unit" in table.columns else []
+    return unit_text(units.iloc[0] if len(units) else PART_UNITS[part])
+
+
+def _markdown(table: pd.DataFrame, classes: pd.DataFrame) -> str:
+    """Table 3 as a Markdown table, a note on units, and the classification table."""
     align = {"case": ":---", "part": ":---", "verdict": ":---"}
     lines = ["| " + " | ".join(TABLE_COLUMNS) + " |",
              "|" + "|".join(align.get(c, "---:") for c in TABLE_COLUMNS) + "|"]
     lines += ["| " + " | ".join(_cell(c, row[c]) for c in TABLE_COLUMNS) + " |"
               for _, row in table.iterrows()]
-    lines += ["", "Real parts (re) in 1/s, imaginary parts (im) in rad/s; "
-              "difference = reproduced − paper."]
+    lines += ["", f"Real parts (re) in {_part_unit(table, 're')}, imaginary parts (im) in "
+              f"{_part_unit(table, 'im')}; difference = reproduced − paper."]
+    if len(classes):
+        lines += ["", "| case | paper | reproduced | verdict |", "|:---|:---|:---|:---|"]
+        lines += [f"| {r.case} | {r.paper} | {r.reproduced} | {r.verdict or '—'} |"
+                  for r in classes.itertuples()]
+        lines += ["", "The equilibrium of each case: the paper finds a stable focus (both "
+                  "pairs with Re λ < 0); reproduced: whether the Jacobian's eigenvalues say "
+                  "the same."]
     return "\n".join(lines) + "\n"
 
 
@@ -162,8 +229,8 @@ def _draw_panel(ax, fp: str, table: pd.DataFrame) -> None:
     _label_modes(ax, reproduced)
     ax.margins(0.15)
     ax.xaxis.set_major_locator(MaxNLocator(5))
-    ax.set_xlabel(r"Re $\lambda$ [1/s]")
-    ax.set_ylabel(r"Im $\lambda$ [rad/s]")
+    ax.set_xlabel(rf"Re $\lambda$ [{_part_unit(table, 're')}]")
+    ax.set_ylabel(rf"Im $\lambda$ [{_part_unit(table, 'im')}]")
     ax.set_title(fp)
     ax.legend(handles=handles, loc="best")
 
@@ -199,5 +266,5 @@ def table3_comparison(reproduction: pd.DataFrame, out_base: str | os.PathLike) -
     table = eigenvalue_table(reproduction)
     with atomic_path(base + ".csv") as tmp:
         table[TABLE_COLUMNS].to_csv(tmp, index=False)
-    _write_text(base + ".md", _markdown(table[TABLE_COLUMNS]))
+    _write_text(base + ".md", _markdown(table, class_table(reproduction)))
     _figure(table, base)
