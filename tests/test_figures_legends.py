@@ -6,6 +6,7 @@ on Fig. 12; units and numbers spelled one way in every figure and in Table 3."""
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -377,3 +378,26 @@ def test_table3_says_the_class_checks_in_words_and_units_through_unit_text(tmp_p
     assert tolerance_text("±0.01 s-1") == f"±0.01 {unit_text('s-1')}"
     assert tolerance_text("±0.03 rad s-1") == f"±0.03 {unit_text('rad s-1')}"
     assert tolerance_text("±10 %") == "±10 %" and tolerance_text("check") == "check"
+
+
+# ----------------------------------------------------------------- captions
+
+CAPTIONS = Path(__file__).resolve().parents[1] / "workflow" / "report"
+
+
+def test_captions_name_the_classes_as_the_figures_do_and_type_no_paper_number():
+    from dualspin.paper import paper_claims
+
+    captions = {f.stem: " ".join(f.read_text(encoding="utf-8").replace("−", "-").split())
+                for f in CAPTIONS.glob("*.rst")}
+    for name in ("fig6", "fig8", "fig9", "fig10"):
+        assert "not settled" in captions[name] and "oscillating" not in captions[name]
+    for name in ("fig6", "fig8"):
+        assert "linearly stable" in captions[name] and "Re λ < 0" in captions[name]
+    # the paper's numbers live in its data file only (0 and ±1 are sign and check codes)
+    values = {f"{float(v):g}" for v in paper_claims()["paper"]
+              if np.isfinite(float(v)) and abs(float(v)) not in (0.0, 1.0)}
+    typed = {name: sorted(v for v in values
+                          if re.search(rf"(?<![\d.]){re.escape(v)}(?![\d])", text))
+             for name, text in captions.items()}
+    assert {name: v for name, v in typed.items() if v} == {}
