@@ -20,7 +20,10 @@ def run_snakemake(workdir: Path | None, configfile, *extra: str, package: Path |
                cwd: Path | None = None) -> subprocess.CompletedProcess:
     """Run Snakemake on the repository's Snakefile; ``configfile`` is one path or a list."""
     exe = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
-    cmd = [exe, "-s", str(ROOT / "Snakefile")]
+    # The default profile keeps Snakemake's per-job blocks off the console; these tests
+    # read them (jobs, wildcards, commands), so they ask for all but the header (a later
+    # --quiet among ``extra`` replaces this one).
+    cmd = [exe, "-s", str(ROOT / "Snakefile"), "--quiet", "host"]
     if workdir is not None:
         cmd += ["--directory", str(workdir)]
     files = configfile if isinstance(configfile, list | tuple) else [configfile]
