@@ -5,7 +5,8 @@ no warning in any file the tiny workflow run writes, and none of its checks fail
 run; every unit string, those of the variables and the per-element ones (``claim_unit``
 and the like), is one UDUNITS parses (``cf_units``, the parser the checker uses).  The
 writer lays out what CF asks of the encoding: string labels as auxiliary coordinates
-over an integer index, no ``_FillValue`` on a coordinate, no 64-bit integer.
+over an integer index, strings as character arrays, no ``_FillValue`` on a coordinate,
+no 64-bit integer.
 
 The checker and ``cf_units`` come with the ``test`` extra.  Without them the tests that
 need them are skipped, unless ``DUALSPIN_REQUIRE_CF=1`` (as in CI): then they fail.
@@ -143,7 +144,7 @@ def test_labels_are_auxiliary_coordinates_on_disk_and_dimensions_when_read(tiny_
     path = tiny_run / "results" / "eigenvalues" / "fp2_wy40.nc"
     with netCDF4.Dataset(path) as nc:
         assert "claim" not in nc.dimensions and "claim_index" in nc.dimensions
-        assert nc["claim"].dimensions == ("claim_index",) and nc["claim"].dtype is str
+        assert nc["claim"].dimensions[0] == "claim_index" and nc["claim"].dtype == "S1"
         assert "claim" in nc["claim_value"].getncattr("coordinates").split()
         assert nc["claim_value"].getncattr("units") == "1"
         assert "claim_unit" in nc["claim_value"].getncattr("comment")
@@ -159,7 +160,7 @@ def test_labels_are_auxiliary_coordinates_on_disk_and_dimensions_when_read(tiny_
 
 def _labelled() -> xr.Dataset:
     claims = ClaimSet()
-    claims.add("a.angle", 25.6, "degree", note="an angle")
+    claims.add("a.angle", 25.6, "degree", note="δc = 25.6°")
     claims.add("b.rate", -0.48, "s-1", passed=True)
     ds = claims.to_dataset()
     ds["count"] = ("claim", np.array([3, 40], dtype=np.int64), {"long_name": "n", "units": "1"})
@@ -171,8 +172,10 @@ def test_the_writer_lays_out_labels_integers_and_fill_values_as_cf_asks(tmp_path
     ds = _labelled()
     path = write_dataset(ds, tmp_path / "x.nc", title="t", config_sha256="abc")
     with netCDF4.Dataset(path) as nc:
-        assert set(nc.dimensions) == {"claim_index", "time"}
-        assert nc["claim"].dimensions == ("claim_index",) and nc["claim"].dtype is str
+        assert {"claim_index", "time"} <= set(nc.dimensions)
+        assert "claim" not in nc.dimensions
+        assert nc["claim"].dimensions == ("claim_index", "string7")    # 'a.angle'
+        assert nc["claim"].dtype == "S1" and nc["claim"].getncattr("_Encoding") == "utf-8"
         for name in ("claim_value", "claim_unit", "claim_pass", "claim_note", "count"):
             assert nc[name].getncattr("coordinates").split() == ["claim"], name
         assert nc["count"].dtype == np.int32

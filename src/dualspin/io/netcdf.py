@@ -17,6 +17,9 @@ The files follow the CF conventions, version 1.8 (``Conventions = "CF-1.8"``), a
   over that dimension name in their ``coordinates`` attribute (CF §5, §6.1);
   :func:`read_dataset` makes ``claim`` the labelled dimension again, so a Dataset
   reads back as it was written;
+* strings, labels or texts, are character arrays (CF §2.2) in UTF-8 (``_Encoding``), over
+  a dimension ``string<n>`` of their longest length in bytes: the form every CF tool
+  reads, where some do not read NetCDF-4 variable-length strings;
 * no coordinate has a ``_FillValue`` (CF §2.5.1: coordinates have no missing values);
 * CF-1.8 knows no 64-bit integers (CF §2.2): integer variables are written as 32-bit
   integers, and a value outside that range is refused with the variable's name;
@@ -141,12 +144,12 @@ def cf_layout(ds: xr.Dataset) -> xr.Dataset:
 
 
 def _encoding(ds: xr.Dataset) -> dict:
-    """Strings as NetCDF-4 strings, floats compressed, 64-bit integers as 32-bit ones
-    (checked by :func:`cf_layout`) and no ``_FillValue`` on a coordinate (CF §2.5.1)."""
+    """Strings as character arrays (UTF-8), floats compressed, 64-bit integers as 32-bit
+    ones (checked by :func:`cf_layout`) and no ``_FillValue`` on a coordinate (CF §2.5.1)."""
     enc = {}
     for name, var in ds.variables.items():
-        if var.dtype == object:
-            enc[name] = {"dtype": str}
+        if var.dtype.kind in "OU":
+            enc[name] = {"dtype": "S1"}
         elif np.issubdtype(var.dtype, np.floating) and var.ndim > 0:
             enc[name] = {"zlib": True, "complevel": 4}
         elif var.dtype.kind in "iu" and var.dtype.itemsize > 4:
