@@ -101,14 +101,14 @@ def _outputs(run: Path) -> list[Path]:
 
 @pytest.mark.workflow
 def test_every_output_of_the_tiny_run_passes_the_cf_1_8_checks(tiny_run, check_cf):
-    errors, warnings = [], []
+    errors, warned = [], []
     for path in _outputs(tiny_run):
         e, w = check_cf(path)
         errors += [f"{path.parent.name}/{m}" for m in e]
-        warnings += [f"{path.parent.name}/{m}" for m in w]
+        warned += [f"{path.parent.name}/{m}" for m in w]
     # No warning is left either: any that appears is a finding to fix or to explain here.
-    assert not errors and not warnings, "\n".join(["CF-1.8 errors:", *errors,
-                                                   "CF-1.8 warnings:", *warnings])
+    assert not errors and not warned, "\n".join(["CF-1.8 errors:", *errors,
+                                                 "CF-1.8 warnings:", *warned])
 
 
 @pytest.mark.workflow
