@@ -138,7 +138,7 @@ def _write_config_with(tmp_path, old: str, new: str):
     assert text.count(old) == 1
     path = tmp_path / "config.yaml"
     path.write_text(text.replace(old, new))
-    return path, text.splitlines().index(next(l for l in text.splitlines() if old in l)) + 1
+    return path, text.splitlines().index(next(line for line in text.splitlines() if old in line)) + 1
 
 
 def test_duplicate_top_level_key_is_refused_with_both_lines(tmp_path, schema_path):

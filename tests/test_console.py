@@ -179,7 +179,9 @@ def test_a_compile_is_announced_before_and_a_cache_load_after(tmp_path):
 
 
 def test_a_workflow_job_keeps_cache_loads_off_the_console():
-    record = lambda kernels: logging_record(console.ENGINE_LOGGER, 20, kernels=kernels)
+    def record(kernels):
+        return logging_record(console.ENGINE_LOGGER, 20, kernels=kernels)
+
     assert console.is_notice(record("loaded")) and not console.is_notice(record("loaded"),
                                                                           loads=False)
     assert console.is_notice(record("compiling"), loads=False)

@@ -57,7 +57,8 @@ FEATURE_POINT_KEYS = ("speed", "spin_rate", "cd", "cl_alpha", "density", "cm_alp
 UNSWEEPABLE = ("length", "diameter")
 SETTING_UNITS = {"duration": "s", "sample_interval": "s", "max": "m s-1", "step": "m s-1",
                  "transient": "s", "settle_tolerance": "deg", "end_time": "s", "max_end_time": "s",
-                 "portrait_density": "kg m-3", "protocol_duration": "s", "protocol_transient": "s", "protocol_sample_interval": "s",
+                 "portrait_density": "kg m-3", "protocol_duration": "s", "protocol_transient": "s",
+                 "protocol_sample_interval": "s",
                  "long_duration": "s"}
 #: Units of the ``budget`` keys (see :mod:`dualspin.cost`).
 BUDGET_UNITS = {"max_job_time": "s", "max_total_time": "s", "max_job_memory": "GiB"}

@@ -1,12 +1,12 @@
 """The paper's own numbers, from the one data file that tests, CI and the report read.
 
-``data/paper_claims.csv`` holds one row per claim (docs/protocols.md, 'Claims and the reproduction table'): the section, the
-statement, the printed value (empty where the paper gives none), its unit, the
-tolerance (``abs`` in the unit, ``rel`` as a fraction, ``sign`` when the paper gives
-only a direction — the value is then ±1 — or ``check`` for a pass/fail test the study
-makes) and what the model is
-expected to do: ``reproduce`` (CI enforces the tolerance or the check) or
-``deviate`` (docs/model.md, 'Departures from the printed paper', says why; reported, not enforced).
+``data/paper_claims.csv`` holds one row per claim (docs/protocols.md, 'Claims and the
+reproduction table'): the section, the statement, the printed value (empty where the
+paper gives none), its unit, the tolerance (``abs`` in the unit, ``rel`` as a fraction,
+``sign`` when the paper gives only a direction — the value is then ±1 — or ``check`` for
+a pass/fail test the study makes) and what the model is expected to do: ``reproduce``
+(CI enforces the tolerance or the check) or ``deviate`` (docs/model.md, 'Departures from
+the printed paper', says why; reported, not enforced).
 """
 
 from __future__ import annotations

@@ -26,13 +26,16 @@ def run_config():
     key given twice, an unknown key or a bad value is refused, naming the file's key),
     ``--config key=value`` goes on top, and the merge is validated again.
     """
-    files = [str(path) for path in workflow.overwrite_configfiles] or [DEFAULT_CONFIGFILE]
+    files = [str(path) for path in workflow.overwrite_configfiles] or [
+        DEFAULT_CONFIGFILE
+    ]
     merged = {}
     try:
         for path in files:
             if not Path(path).is_file():
                 raise dualspin_config.ConfigError(
-                    f"configuration file {path!r}: not found (from {os.getcwd()})")
+                    f"configuration file {path!r}: not found (from {os.getcwd()})"
+                )
             update_config(merged, dualspin_config.load_config(path, SCHEMA))
         update_config(merged, copy.deepcopy(dict(workflow.config_settings.config)))
         return dualspin_config.validate(merged, SCHEMA)
@@ -69,7 +72,9 @@ def all_study_outputs():
 # changed. A dry run writes nothing: there the slice's digest among the job's params
 # shows a change, and a slice file not written yet is left out of the job's inputs.
 
-WRITES_SLICES = workflow.is_main_process and not getattr(workflow.output_settings, "dryrun", False)
+WRITES_SLICES = workflow.is_main_process and not getattr(
+    workflow.output_settings, "dryrun", False
+)
 
 
 def slice_path(study, case):
@@ -78,7 +83,9 @@ def slice_path(study, case):
 
 @lru_cache(maxsize=None)
 def _numeric_slice(study, case):
-    return dualspin_config.numeric_slice(dualspin_config.case_slice(config, study, case))
+    return dualspin_config.numeric_slice(
+        dualspin_config.case_slice(config, study, case)
+    )
 
 
 def slice_text(study, case):
@@ -144,7 +151,8 @@ def figure_code(name):
 
 def figure_inputs(study, *figures):
     """``results/{study}/{case}.nc`` of the cases whose ``figure`` key (a name or a list
-    of names) is one of ``figures``, in configuration order (the order of the panels)."""
+    of names) is one of ``figures``, in configuration order (the order of the panels).
+    """
     out = []
     for case, spec in config.get("studies", {}).get(study, {}).get("cases", {}).items():
         keys = spec.get("figure", [])
@@ -174,7 +182,9 @@ def figure_names():
 
 def report_figures():
     """The PNG images the HTML report embeds: Table 3 and every figure made."""
-    return ["reports/table3.png"] + [f"reports/figures/{name}.png" for name in figure_names()]
+    return ["reports/table3.png"] + [
+        f"reports/figures/{name}.png" for name in figure_names()
+    ]
 
 
 def final_outputs():

@@ -10,12 +10,12 @@ rule html_report:
         datasets=all_study_outputs(),
     output:
         "reports/report.html",
+    log:
+        "results/logs/report.log",
+    threads: 1
     params:
         config=lambda wildcards: json.dumps(config, sort_keys=True),
         code=module_code("dualspin.report"),
-    threads: 1
-    log:
-        "results/logs/report.log",
     shell:
         "dualspin report --out {output} --table {input.table} --figures {input.figures} "
         "--datasets {input.datasets} --config-json {params.config:q} --log {log}"

@@ -6,10 +6,10 @@ rule reproduction_table:
         all_study_outputs(),
     output:
         "results/reproduction.csv",
-    params:
-        code=module_code("dualspin.reproduction", "dualspin.io.netcdf"),
-    threads: 1
     log:
         "results/logs/reproduction.log",
+    threads: 1
+    params:
+        code=module_code("dualspin.reproduction", "dualspin.io.netcdf"),
     shell:
         "dualspin reproduction --out {output} {input} --log {log}"

@@ -22,13 +22,13 @@ rule run_study:
         slice=slice_input,
     output:
         "results/{study}/{case}.nc",
+    log:
+        "results/logs/{study}/{case}.log",
+    threads: 2
     params:
         slice=lambda wc: slice_path(wc.study, wc.case),
         config_sha256=lambda wc: slice_sha256(wc.study, wc.case),
         code=lambda wc: study_code(wc.study),
-    threads: 2
-    log:
-        "results/logs/{study}/{case}.log",
     shell:
         "NUMBA_NUM_THREADS={threads} dualspin run {wildcards.study} {wildcards.case} "
         "--slice {params.slice} --out {output} --log {log}"

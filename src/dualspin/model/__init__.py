@@ -6,4 +6,5 @@ from .parameters import (FIELD_SPECS, LIFT_WIND_MODES, PAPER_SYMBOLS, ParameterE
                          RocketParameters)
 
 __all__ = ["RocketParameters", "ParameterError", "FIELD_SPECS", "PAPER_SYMBOLS", "LIFT_WIND_MODES",
-           "rhs", "jacobian", "total_angle_of_attack", "air_relative_angle_of_attack", "STATE_NAMES", "STATE_UNITS"]
+           "rhs", "jacobian", "total_angle_of_attack", "air_relative_angle_of_attack", "STATE_NAMES",
+           "STATE_UNITS"]

@@ -139,7 +139,8 @@ def jacobian(x, p: RocketParameters) -> np.ndarray:
 
     fz = (q * p.cd * vr * wz + q * p.cl_alpha * (vr**2 * s2 + T.Kz * wz)
           + q * vr**2 * p.canard_force * c2 * sg)
-    fy_1 = q * p.cl_alpha * (vr**2 * c2 * c1 + ky_1 * wy) + q * vr**2 * p.canard_force * (-s1 * cg - c1 * s2 * sg)
+    fy_1 = (q * p.cl_alpha * (vr**2 * c2 * c1 + ky_1 * wy)
+            + q * vr**2 * p.canard_force * (-s1 * cg - c1 * s2 * sg))
     fy_2 = q * p.cl_alpha * (-vr**2 * s2 * s1 + ky_2 * wy) + q * vr**2 * p.canard_force * (-s1 * c2 * sg)
     fz_1 = q * p.cl_alpha * (kz_1 * wz)
     fz_2 = q * p.cl_alpha * (vr**2 * c2 + kz_2 * wz) - q * vr**2 * p.canard_force * s2 * sg

@@ -192,7 +192,10 @@ def _sequence_findings(entry: DatasetEntry) -> str:
     values = ds["value"].values.astype(float) if "value" in ds.variables else np.zeros(0)
     meanings = str(ds["status"].attrs.get("flag_meanings", "settled oscillating diverged")).split() \
         if "status" in ds.variables else []
-    name = (lambda c: meanings[int(c)] if 0 <= int(c) < len(meanings) else str(c))
+
+    def name(c):
+        return meanings[int(c)] if 0 <= int(c) < len(meanings) else str(c)
+
     text = f"{entry.case}: "
     lower = np.atleast_1d(ds["transition_lower"].values) if "transition_lower" in ds.variables \
         else np.zeros(0)
@@ -417,7 +420,7 @@ def _hopf_sentences(entry: DatasetEntry) -> list[str]:
     """Plain sentences on one hopf case: the crossing, its kind, the orbits, the long run."""
     ds = entry.ds
     label = _case_label(entry)
-    rho, omega = scalar_value(ds, "hopf_density"), scalar_value(ds, "hopf_frequency")
+    rho = scalar_value(ds, "hopf_density")
     l1 = scalar_value(ds, "first_lyapunov")
     kind = str(ds.attrs.get("criticality", "")).strip()
     out = []
@@ -615,8 +618,9 @@ def _calibration_one(entry: DatasetEntry) -> str:
         fitted = resid[np.asarray(used).astype(int) == 1]
         rms = float(np.sqrt(np.mean(fitted ** 2))) if fitted.size else math.nan
         parts.append(f"<p>Residuals (model − Table 3, real parts in {unit_label('s-1')}, "
-                     f"imaginary parts in {unit_label('rad s-1')}): root mean square over the fitted entries {esc(num(rms, 3))}, "
-                     f"largest |residual| {esc(num(np.nanmax(np.abs(fitted)) if fitted.size else math.nan, 3))}.</p>")
+                     f"imaginary parts in {unit_label('rad s-1')}): root mean square over the "
+                     f"fitted entries {esc(num(rms, 3))}, largest |residual| "
+                     f"{esc(num(np.nanmax(np.abs(fitted)) if fitted.size else math.nan, 3))}.</p>")
         parts.append(table(("Table 3 entry", "paper", "model", "residual", "used in fit"), rows,
                            numeric=(1, 2, 3)))
     if "check_value" in ds.variables:

@@ -177,7 +177,8 @@ class ClaimSet:
 
     def to_dataset(self) -> xr.Dataset:
         coords = {"claim": ("claim", np.array(self.ids, dtype=object),
-                            {"long_name": "claim id (docs/protocols.md, 'Claims and the reproduction table')"})}
+                            {"long_name": "claim id (docs/protocols.md, "
+                                          "'Claims and the reproduction table')"})}
         return xr.Dataset(
             {
                 "claim_value": ("claim", np.array(self.values),

@@ -138,7 +138,7 @@ def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
     eq_p = find_equilibrium(system, p_rho, branch.state[0] if found[0] else np.zeros(4))
     lam_p = (oscillation_modes(np.linalg.eigvals(system.jacobian(eq_p.state, p_rho)))
              if eq_p.found else np.full(2, np.nan + 1j * np.nan))
-    lam_text = (f"Re(lambda) at rho = {rho_p:g}: {', '.join(f'{l.real:.3g}' for l in lam_p)} 1/s"
+    lam_text = (f"Re(lambda) at rho = {rho_p:g}: {', '.join(f'{lam.real:.3g}' for lam in lam_p)} 1/s"
                 if eq_p.found else f"no Re(lambda) at rho = {rho_p:g}: {eq_p.reason}")
     log(f"rho = {rho_p:g}: half-range of delta1 {amp_protocol:.3f} deg in the paper's window, "
         f"{amp_long:.3g} deg at the end of {t_long:g} s; {lam_text}")
@@ -311,16 +311,19 @@ def _dataset(rho, branch, modes, hopf, cycles, portrait_time, portrait, long, rh
                             attrs("half-range of delta1 on the orbit", "degree")),
         "cycle_stable": ("cycle", cycles.stable.astype(np.int8) if n_cyc else np.zeros(0, np.int8),
                          attrs("1 if every non-trivial Floquet multiplier is inside the unit circle", "1")),
-        "cycle_max_multiplier": ("cycle", np.abs(cycles.multipliers).max(axis=1) if n_cyc else np.zeros(0),
+        "cycle_max_multiplier": ("cycle",
+                                 np.abs(cycles.multipliers).max(axis=1) if n_cyc else np.zeros(0),
                                  attrs("largest Floquet multiplier modulus", "1")),
-        "fold_density": ("fold", np.array([f.parameter for f in folds]), attrs("density at a fold of cycles", "kg m-3")),
+        "fold_density": ("fold", np.array([f.parameter for f in folds]),
+                         attrs("density at a fold of cycles", "kg m-3")),
         "fold_amplitude": ("fold", np.array([f.amplitude[0] * DEG for f in folds]),
                            attrs("delta1 half-range at a fold of cycles", "degree")),
         "portrait_delta1": ("portrait_time", portrait[:, 0] * DEG, attrs("delta1", "degree")),
         "portrait_delta2": ("portrait_time", portrait[:, 1] * DEG, attrs("delta2", "degree")),
         "portrait_omega_eta": ("portrait_time", portrait[:, 2], attrs("omega_eta", "rad s-1")),
         "portrait_omega_zeta": ("portrait_time", portrait[:, 3], attrs("omega_zeta", "rad s-1")),
-        "long_delta1": ("long_time", long.samples[0, :, 0] * DEG, attrs("delta1 over the long run", "degree")),
+        "long_delta1": ("long_time", long.samples[0, :, 0] * DEG,
+                        attrs("delta1 over the long run", "degree")),
         "amplitude_protocol": ((), amp_protocol,
                                attrs("half-range of delta1 in the paper's window, its sampling", "degree")),
         "amplitude_long": ((), amp_long, attrs("half-range of delta1 at the end of the long run", "degree")),

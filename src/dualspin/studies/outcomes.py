@@ -150,8 +150,9 @@ def run_log(parts: list[tuple[ThresholdBracket, dict[str, np.ndarray]]], value_u
         t_stop.append(bracket.probe_time)
         for name in label_names:
             labels[name].append(np.asarray(per_problem[name])[bracket.probe_problem])
-    join = (lambda arrays, dtype=float: np.concatenate(arrays).astype(dtype) if arrays
-            else np.zeros(0, dtype))
+    def join(arrays, dtype=float):
+        return np.concatenate(arrays).astype(dtype) if arrays else np.zeros(0, dtype)
+
     value_attrs = _attrs("value of the swept parameter", value_units)
     if value_comment:
         value_attrs["comment"] = value_comment

@@ -1,4 +1,6 @@
-"""Figs. 6, 8–11: phase trajectory projection sequences over one parameter (§4.2; docs/protocols.md, 'Projection sequences').
+"""Figs. 6, 8–11: phase trajectory projection sequences over one parameter.
+
+§4.2 of the paper; docs/protocols.md, 'Projection sequences'.
 
 A case sweeps one model parameter from ``sweep.start`` to ``sweep.stop`` in steps of
 ``sweep.step``, with the feature point's other parameters (and the case's ``fixed``
@@ -150,8 +152,9 @@ def _claims(wanted: dict, seq, unit: str) -> ClaimSet:
         hits = seq.transitions_between(SETTLED, OSCILLATING)
         t = hits[-1] if hits else None
         claims.add(wanted["onset"], (t.lower + t.upper) / 2 if t else np.nan,
-                   unit, passed=None if t else False, note=("largest value where the sampled projection stops being a point: "
-                               + bracket.format(t.lower, t.upper) + _failures(seq)) if t else
+                   unit, passed=None if t else False,
+                   note=("largest value where the sampled projection stops being a point: "
+                         + bracket.format(t.lower, t.upper) + _failures(seq)) if t else
                    "the projection is never a point in the sweep: its half-range after the "
                    f"transient goes from {seq.amplitude[0] * DEG:.3g} deg at the start to "
                    f"{seq.amplitude[-1] * DEG:.3g} deg at the end of the sweep")
