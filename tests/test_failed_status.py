@@ -174,7 +174,9 @@ def test_fig3_marks_a_run_the_solver_could_not_finish(tiny, tmp_path, monkeypatc
     phase_portraits([failed, finished], tmp_path / "fig3")
     ax_failed, ax_finished = [ax for ax in drawn[0].axes if ax.get_visible()]
     texts = [t.get_text() for t in ax_failed.get_legend().get_texts()]
-    assert "last point before the solver failed" in texts
+    # the marks shared by every panel are listed once, in the figure's own legend
+    shared = [t.get_text() for legend in drawn[0].legends for t in legend.get_texts()]
+    assert "last point before the solver failed" in shared
     assert sum("solver failure at t = " in t for t in texts) == 2
     squares = [line for line in ax_failed.get_lines() if line.get_marker() == "s"]
     assert len(squares) == 2
