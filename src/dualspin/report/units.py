@@ -3,10 +3,11 @@
 The outputs carry CF unit strings (``s-1``, ``kg m-3``, ``deg/(m s-1)``; CF conventions
 §3.1, UDUNITS syntax); the report prints each as a product of powers with superscript
 exponents and the degree sign: ``s⁻¹``, ``rad s⁻¹``, ``m s⁻¹``, ``kg m⁻³``, ``rad⁻³``,
-``°``, ``°/(m s⁻¹)``.  Slash forms met in texts (``1/s``, ``m/s``, ``kg/m3``) are
-spelled the same way.  Numbers never appear in exponent form (``1e+02``): a power of
-ten is written ``× 10ⁿ``, a minus sign as U+2212, a percentage with two significant
-digits in fixed notation.
+``°``, ``°/(m s⁻¹)`` (:func:`dualspin.units.unit_label`, the spelling the figures
+share).  Slash forms met in texts (``1/s``, ``m/s``, ``kg/m3``) are spelled the same
+way.  Numbers never appear in exponent form (``1e+02``): a power of ten is written
+``× 10ⁿ``, a minus sign as U+2212, a percentage with two significant digits in fixed
+notation.
 """
 
 from __future__ import annotations
@@ -14,54 +15,11 @@ from __future__ import annotations
 import math
 import re
 
+from ..units import MINUS, unit_label
+from ..units import SUPERSCRIPT as _SUPERSCRIPT
+
 __all__ = ["unit_label", "with_unit", "tolerance_label", "num", "percent", "plain_text",
            "MINUS"]
-
-MINUS = "\u2212"
-_SUPERSCRIPT = str.maketrans("0123456789-+", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁺")
-#: Base units spelled otherwise in print.
-_BASE = {"deg": "°", "degree": "°", "degrees": "°", "degree_angle": "°"}
-_TOKEN = re.compile(r"([A-Za-z_°]+)\^?(-?\d+)?")
-
-
-def _power(base: str, exponent: int) -> str:
-    return base if exponent == 1 else base + str(exponent).translate(_SUPERSCRIPT)
-
-
-def _powers(units: str) -> list[tuple[str, int]] | None:
-    """``kg m-3`` or ``kg/m3`` or ``1/s`` -> [(base, exponent), ...]; None if unparsed."""
-    numerator, slash, denominator = units.partition("/")
-    out = []
-    for part, sign in ((numerator, 1), (denominator, -1)):
-        tokens = part.replace("·", " ").replace("*", " ").split()
-        for token in tokens:
-            if token == "1":
-                continue
-            m = _TOKEN.fullmatch(token)
-            if not m:
-                return None
-            out.append((m[1], sign * (int(m[2]) if m[2] else 1)))
-    if slash and not denominator.strip():
-        return None
-    return out
-
-
-def unit_label(units: str | None) -> str:
-    """A CF unit string as the report prints it: ``s-1`` -> ``s⁻¹``, ``kg m-3`` ->
-    ``kg m⁻³``, ``deg`` or ``degree`` -> ``°``, ``deg/(m s-1)`` -> ``°/(m s⁻¹)``, a time
-    axis ``s since 2000-01-01`` -> ``s``; ``1`` or empty -> ``""``.  The slash forms
-    ``1/s``, ``m/s``, ``kg/m3`` read as the CF ones; a string of any other form comes
-    back unchanged."""
-    units = re.sub(r"\s+since\s.*$", "", (units or "").strip())   # a time axis: its unit
-    if units in ("", "1"):
-        return ""
-    ratio = re.fullmatch(r"([^/()]+)/\(([^/()]+)\)", units)
-    if ratio:
-        return f"{unit_label(ratio[1]) or '1'}/({unit_label(ratio[2])})"
-    powers = _powers(units)
-    if not powers:
-        return units
-    return " ".join(_power(_BASE.get(b, b), e) for b, e in powers)
 
 
 def with_unit(value: str, units: str | None) -> str:
