@@ -198,7 +198,7 @@ def fig10_thresholds():
 def hopf_dataset(case="fp1_rho", *, hopf_density=0.42, portrait=True, cycles=True,
                  wy2=None) -> xr.Dataset:
     """A hopf analysis: eigenvalues along ρ, a subcritical cycle branch with one fold and,
-    if ``portrait``, the ρ = 0.35 kg/m³ portrait and long run."""
+    if ``portrait``, the ρ = 0.35 kg m⁻³ portrait and long run."""
     rho = np.linspace(1.2, 0.1, 56)
     re1 = 0.8 * (hopf_density - rho) if np.isfinite(hopf_density) else -0.5 - 0.1 * rho
     re2 = -1.5 * rho

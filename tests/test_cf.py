@@ -234,6 +234,6 @@ def test_claims_in_udunits_spelling_match_the_paper_file_spelling():
 
 def test_degrees_are_labelled_with_the_degree_sign():
     assert unit_text("degree") == "°"
-    assert unit_text("degree/(m s-1)") == "°/(m/s)"
+    assert unit_text("degree/(m s-1)") == "°/(m s⁻¹)"
     assert axis_label("pitch angle of attack", r"$\delta_1$", "degree") == \
         r"pitch angle of attack $\delta_1$ [°]"

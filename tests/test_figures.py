@@ -167,11 +167,11 @@ def test_phase_portraits_odd_number_of_panels(tmp_path):
 def test_run_labels_name_wind_reference_and_divergence():
     ds = phase_dataset(winds=((0, 0), (10, 0), (30, 0)), diverge_run=2)
     assert _run_label(ds, 0) == "no wind (reference)"
-    assert _run_label(ds, 1) == "$w_{y2}$ = 10 m/s"
-    assert _run_label(ds, 2).startswith("$w_{y2}$ = 30 m/s, diverged at t = ")
+    assert _run_label(ds, 1) == "$w_{y2}$ = 10 m s⁻¹"
+    assert _run_label(ds, 2).startswith("$w_{y2}$ = 30 m s⁻¹, diverged at t = ")
     assert _run_label(ds, 2).endswith(" s")
-    assert wind_label(10, 10) == "$w_{y2}$ = $w_{z2}$ = 10 m/s"
-    assert wind_label(0, 5) == "$w_{z2}$ = 5 m/s"
+    assert wind_label(10, 10) == "$w_{y2}$ = $w_{z2}$ = 10 m s⁻¹"
+    assert wind_label(0, 5) == "$w_{z2}$ = 5 m s⁻¹"
 
 
 def test_phase_portraits_refuses_empty_list(tmp_path):

@@ -104,9 +104,10 @@ def test_registry_names_every_figure():
         "fig11": damping_moment_sequences, "fig12": critical_trajectory, "hopf": hopf_analysis}
 
 
-@pytest.mark.parametrize("units, text", [("kg m-3", "kg/m³"), ("m s-1", "m/s"), ("s-1", "1/s"),
-                                         ("rad-3", "rad⁻³"), ("deg", "°"), ("1", ""),
-                                         ("deg/(m s-1)", "°/(m/s)")])
+@pytest.mark.parametrize("units, text", [("kg m-3", "kg m⁻³"), ("m s-1", "m s⁻¹"), ("s-1", "s⁻¹"),
+                                         ("rad s-1", "rad s⁻¹"), ("rad-3", "rad⁻³"),
+                                         ("deg", "°"), ("1", ""),
+                                         ("deg/(m s-1)", "°/(m s⁻¹)")])
 def test_unit_text(units, text):
     assert unit_text(units) == text
 
@@ -115,7 +116,7 @@ def test_symbols_and_fixed_conditions():
     assert symbol_tex("w_y2") == "$w_{y2}$" and symbol_tex("ρ") == r"$\rho$"
     assert symbol_tex("m_zz2") == "$m_{zz2}$"
     assert fixed_conditions({"wy2": 60.0, "wz2": 0.0, "cm_alpha3": 0.0}, "cm_alpha3") == \
-        "$w_{y2}$ = 60 m/s"
+        "$w_{y2}$ = 60 m s⁻¹"
     assert fixed_conditions({"wy2": 0.0, "wz2": 0.0, "cm_alpha3": 30.0}, "wz2") == \
         "$m_{z2}$ = 30 rad⁻³"
     assert fixed_conditions({"wy2": 0.0, "wz2": 0.0}, "density") == "no wind"
@@ -153,8 +154,8 @@ def test_fig8_one_row_per_wind_in_wind_order(tmp_path, drawn):
     axes = visible_axes(drawn[0])
     assert len(axes) == 3
     assert [ax.get_title() for ax in axes] == ["FP1, no wind, linear aerodynamics",
-                                               "FP1, $w_{y2}$ = 20 m/s, linear aerodynamics",
-                                               "FP1, $w_{y2}$ = 40 m/s, linear aerodynamics"]
+                                               "FP1, $w_{y2}$ = 20 m s⁻¹, linear aerodynamics",
+                                               "FP1, $w_{y2}$ = 40 m s⁻¹, linear aerodynamics"]
     assert "Hopf point from the eigenvalues (hopf study)" in vertical_lines(axes[0])
     assert "Hopf point ρ = " in note_text(axes[0])
     assert "no Hopf point on the equilibrium branch" in note_text(axes[1])   # NaN density
@@ -200,7 +201,7 @@ def test_fig10_four_panels_with_thresholds(tmp_path, drawn):
         paper = [x for label, x in lines.items() if label.startswith("paper")]
         mine, theirs = expected[ax.get_title(loc="left")]
         assert critical == [pytest.approx(mine)] and paper == [pytest.approx(theirs)]
-    assert "rad⁻³" in axes[0].get_xlabel() and "[m/s]" in axes[2].get_xlabel()
+    assert "rad⁻³" in axes[0].get_xlabel() and "[m s⁻¹]" in axes[2].get_xlabel()
 
 
 def test_threshold_variants_are_matched_by_panel_and_parameter():

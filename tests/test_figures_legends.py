@@ -343,18 +343,20 @@ def test_fig12_writes_delta_c_and_delta_m_on_both_panels(tmp_path, drawn):
 # ----------------------------------------------------------------- units and numbers
 
 def spellings_not_used() -> dict[str, str]:
-    """Pattern -> what it is, for every spelling of a unit other than the figures' own
-    (:func:`unit_text`), and for numbers in exponent form."""
-    patterns = {r"\d[eE][+-]?\d": "a number in exponent form"}
-    per_second = {"1/s": r"(?<![\w/])1/s\b", "s⁻¹": r"(?<!\w)s⁻¹", "s-1": r"(?<![\w])s-1\b"}
-    degree = {"deg": r"(?<![A-Za-z])deg(?![A-Za-z])", "°": "°"}
-    for spellings, cf in ((per_second, "s-1"), (degree, "deg")):
-        shown = unit_text(cf)
-        patterns.update({p: f"{name} (the figures write {shown!r})"
-                         for name, p in spellings.items() if name != shown})
-    patterns.update({r"\bkg m-3\b": "a CF unit string", r"\brad-\d": "a CF unit string",
-                     r"\bm s-1\b": "a CF unit string"})
-    return patterns
+    """Pattern -> what it is, for every spelling of a unit other than the CF powers the
+    figures share with the report (``s⁻¹``, ``m s⁻¹``, ``kg m⁻³``, ``°/(m s⁻¹)``), and for
+    numbers in exponent form."""
+    return {
+        r"\d[eE][+-]?\d": "a number in exponent form",
+        r"(?<![\w/])1/s\b": "1/s (a power: s⁻¹)",
+        r"\b(?:rad|m)/s\b": "a speed or rate as a fraction (m s⁻¹, rad s⁻¹)",
+        r"\bkg/m": "a density as a fraction (kg m⁻³)",
+        r"°/\(m/s\)": "a slope with a fraction (°/(m s⁻¹))",
+        r"\b(?:kg|m|rad|s)·": "a product with a dot (kg m², not kg·m²)",
+        r"(?<![A-Za-z])deg(?![A-Za-z])": "deg (the degree sign °)",
+        r"\bkg m-3\b": "a CF unit string", r"\brad-\d": "a CF unit string",
+        r"\bm s-1\b": "a CF unit string", r"(?<![\w])s-1\b": "a CF unit string",
+    }
 
 
 def test_units_and_numbers_are_spelled_one_way(tmp_path, drawn):
@@ -365,6 +367,9 @@ def test_units_and_numbers_are_spelled_one_way(tmp_path, drawn):
     found = {what: sorted({m[0] for t in texts for m in re.finditer(pattern, t)})
              for pattern, what in spellings_not_used().items()}
     assert {what: hits for what, hits in found.items() if hits} == {}
+    shown = "\n".join(texts)
+    for power in ("s⁻¹", "m s⁻¹", "kg m⁻³", "°/(m s⁻¹)"):      # each is drawn at least once
+        assert power in shown, power
 
 
 def test_table3_says_the_class_checks_in_words_and_units_through_unit_text(tmp_path):

@@ -1,5 +1,5 @@
 """Paper Fig. 12: the angular motion near the static-moment threshold (FP2, m_z2 = 22.7,
-w_y2 = 60 m/s).
+w_y2 = 60 m s⁻¹).
 
 For each run one row of two panels: (a) the δ1–δ2 path [deg]
 with circles of radius δc (where the total static moment m_z0 + m_z2·δ² changes sign)
@@ -52,7 +52,7 @@ def _angle_label(symbol: str, value: float, claim: str | None, units: str = DEGR
 
 
 def _conditions(ds: xr.Dataset, overrides: dict | None = None) -> str:
-    """``FP2, m_z2 = 22.7 rad⁻³, w_y2 = 60 m/s``: the non-zero fixed parameters."""
+    """``FP2, m_z2 = 22.7 rad⁻³, w_y2 = 60 m s⁻¹``: the non-zero fixed parameters."""
     values = {**ds.attrs, **(overrides or {})}
     parts = [str(ds.attrs.get("feature_point", "")).strip()]
     for key, symbol, units in (("cm_alpha3", r"$m_{z2}$", "rad-3"), ("cm_q3", r"$m_{zz2}$", "rad-2"),

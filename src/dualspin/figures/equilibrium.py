@@ -1,10 +1,10 @@
 """Paper Fig. 4: the equilibrium angles of attack versus the steady wind speed.
 
 One panel per feature point.  In each panel, for every wind component studied there,
-both equilibrium angles δ1* and δ2* [deg] against the wind speed [m/s]: solid for
+both equilibrium angles δ1* and δ2* [deg] against the wind speed [m s⁻¹]: solid for
 the angle the wind acts on (δ1 for w_y2, δ2 for w_z2), dashed for the cross-coupled
 one.  The legend, below each panel, gives the least-squares slope through the origin
-of every curve [deg/(m/s)].
+of every curve [deg/(m s⁻¹)].
 
 The w_y2 and w_z2 branches mirror each other, so their curves lie on top of each other.
 Each curve keeps its own look where they do: w_y2 a broad line with squares, w_z2 a
@@ -49,7 +49,7 @@ COINCIDE_FRACTION = 0.01
 
 
 def format_slope(k: float) -> str:
-    """A slope [deg/(m/s)] to three significant digits, powers of ten in mathtext."""
+    """A slope [deg/(m s⁻¹)] to three significant digits, powers of ten in mathtext."""
     mantissa, _, exponent = f"{k:.3g}".partition("e")
     if not exponent:
         return f"${mantissa}$"
@@ -71,7 +71,7 @@ def _curve_name(angle: str, symbol: str) -> str:
 
 
 def _draw_branch(ax, ds: xr.Dataset) -> list[tuple[str, np.ndarray, np.ndarray]]:
-    """δ1* and δ2* [deg] of one branch against its wind speed [m/s]; returns each curve
+    """δ1* and δ2* [deg] of one branch against its wind speed [m s⁻¹]; returns each curve
     as (name, wind, angle)."""
     component = ds.attrs["wind_component"]
     acted, symbol, line, first = COMPONENTS[component]
@@ -127,7 +127,7 @@ def _validate(datasets: list[xr.Dataset]) -> None:
 
 
 def equilibrium_branches(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:
-    """Fig. 4: equilibrium angles [deg] versus wind speed [m/s], one panel per feature point.
+    """Fig. 4: equilibrium angles [deg] versus wind speed [m s⁻¹], one panel per feature point.
 
     Writes ``out_base.png`` and ``out_base.svg``.
     """

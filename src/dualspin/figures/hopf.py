@@ -2,8 +2,8 @@
 equilibrium along the air density.
 
 The Hopf figure (:func:`hopf_analysis`) shows what decides the question: (a) the real
-parts of both eigenvalue pairs of the equilibrium [1/s] along ρ [kg/m³], the Hopf point
-where one crosses zero, and the paper's ρ ≈ 0.5 kg/m³; (b) the bifurcation diagram —
+parts of both eigenvalue pairs of the equilibrium [s⁻¹] along ρ [kg m⁻³], the Hopf point
+where one crosses zero, and the paper's ρ ≈ 0.5 kg m⁻³; (b) the bifurcation diagram —
 amplitude (half-range of δ1) [deg] against ρ of the equilibrium (zero amplitude) and of
 the periodic orbits continued from the Hopf point, solid where stable and dashed where
 unstable, folds marked, with the amplitudes of Fig. 7 and the paper's 1.6°.  One colour
@@ -54,7 +54,7 @@ def case_label(ds: xr.Dataset) -> str:
 
 
 def growth_rate(ds: xr.Dataset) -> np.ndarray:
-    """max Re λ [1/s] over the modes of ``eig_real`` at each density of ``ds`` (NaN where
+    """max Re λ [s⁻¹] over the modes of ``eig_real`` at each density of ``ds`` (NaN where
     no mode has a value): the equilibrium is linearly stable where it is negative."""
     real = ds["eig_real"].transpose("density", ...).values.astype(float)
     real = real.reshape(ds.sizes["density"], -1)
@@ -191,7 +191,7 @@ def _has_cycles(ds: xr.Dataset) -> bool:
 
 
 def _case_summary(ds: xr.Dataset) -> str:
-    """``wind: Hopf point ρ = .. kg/m³, l1 = .. (criticality)`` or ``wind: no Hopf point``;
+    """``wind: Hopf point ρ = .. kg m⁻³, l1 = .. (criticality)`` or ``wind: no Hopf point``;
     ``; no cycle branch`` when the case has no periodic orbits."""
     rho = scalar_value(ds, "hopf_density")
     cycles = "" if _has_cycles(ds) else "; no cycle branch"
@@ -207,7 +207,7 @@ def _case_summary(ds: xr.Dataset) -> str:
 
 
 def _portrait_density(datasets) -> float:
-    """The density of the Fig. 7 portrait [kg/m³] (NaN if no Dataset has one)."""
+    """The density of the Fig. 7 portrait [kg m⁻³] (NaN if no Dataset has one)."""
     return next((float(d.attrs["portrait_density"]) for d in datasets
                  if "portrait_density" in d.attrs), math.nan)
 
@@ -273,8 +273,8 @@ def _coincidence_notes(eigen_curves: list[dict], datasets, units: str) -> list[s
 
 
 def hopf_analysis(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:
-    """The Hopf analysis: (a) eigenvalue real parts [1/s] and (b) branch amplitudes [deg]
-    against air density [kg/m³], one colour and marker per hopf Dataset.
+    """The Hopf analysis: (a) eigenvalue real parts [s⁻¹] and (b) branch amplitudes [deg]
+    against air density [kg m⁻³], one colour and marker per hopf Dataset.
 
     Writes ``out_base.png`` and ``out_base.svg``.
     """

@@ -2,8 +2,9 @@
 
 Datasets name quantities by field (``cm_alpha3``), symbol (``m_z2``) and CF unit
 strings (``kg m-3``, ``degree``); figures show them as mathtext symbols (``$m_{z2}$``)
-and readable units (``kg/m³``, ``rad⁻³``, ``°``).  The paper's own values, for marks beside the
-reproduced ones, come from the paper data file by claim id.
+and units as products of powers, spelled as the report spells them (``kg m⁻³``,
+``m s⁻¹``, ``rad⁻³``, ``°``).  The paper's own values, for marks beside the reproduced
+ones, come from the paper data file by claim id.
 """
 
 from __future__ import annotations
@@ -13,16 +14,13 @@ import math
 import re
 
 from ..model import FIELD_SPECS, PAPER_SYMBOLS
+from ..units import unit_label
 
 __all__ = ["unit_text", "symbol_tex", "axis_label", "fmt", "paper_value", "FIELD_SYMBOLS",
            "COMPONENT_NAMES", "fixed_conditions", "case_wind"]
 
-_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 _GREEK = {"ρ": r"\rho", "δ": r"\delta", "ω": r"\omega", "η": r"\eta", "ζ": r"\zeta",
           "λ": r"\lambda", "μ": r"\mu", "α": r"\alpha"}
-_TOKEN = re.compile(r"^([A-Za-z]+)(-?\d+)?$")
-#: Units shown by a sign: the degree, by its UDUNITS name and the paper's ``deg``.
-_SIGNS = {"degree": "°", "deg": "°"}
 
 #: State component -> (what it is, its mathtext symbol).
 COMPONENT_NAMES = {
@@ -35,28 +33,12 @@ COMPONENT_NAMES = {
 
 
 def unit_text(units: str | None) -> str:
-    """A CF unit string as display text: ``kg m-3`` -> ``kg/m³``, ``s-1`` -> ``1/s``,
-    ``rad-3`` -> ``rad⁻³``, ``degree`` (or ``deg``) -> ``°``, ``degree/(m s-1)`` ->
-    ``°/(m/s)``; ``1`` or empty -> ``""``.  Unknown forms come back unchanged."""
-    units = (units or "").strip()
-    if units in ("", "1"):
-        return ""
-    ratio = re.fullmatch(r"([^/()]+)/\(([^/()]+)\)", units)
-    if ratio:
-        return f"{unit_text(ratio[1])}/({unit_text(ratio[2])})"
-    matches = [_TOKEN.match(t) for t in units.split()]
-    if not all(matches):
-        return units
-    powers = [(_SIGNS.get(m[1], m[1]), int(m[2]) if m[2] else 1) for m in matches]
-
-    def power(base: str, exponent: int) -> str:
-        return base if exponent == 1 else base + str(exponent).translate(_SUPERSCRIPT)
-
-    num = [power(b, e) for b, e in powers if e > 0]
-    den = [(b, -e) for b, e in powers if e < 0]
-    if len(den) == 1 and (num or den[0][1] == 1):
-        return f"{'·'.join(num) or '1'}/{power(*den[0])}"
-    return "·".join(power(b, e) for b, e in powers)
+    """A CF unit string as the figures and Table 3 print it, the report's spelling
+    (:func:`dualspin.units.unit_label`): ``kg m-3`` -> ``kg m⁻³``, ``s-1`` -> ``s⁻¹``,
+    ``m s-1`` -> ``m s⁻¹``, ``rad-3`` -> ``rad⁻³``, ``degree`` (or ``deg``) -> ``°``,
+    ``degree/(m s-1)`` -> ``°/(m s⁻¹)``; ``1`` or empty -> ``""``.  Unknown forms come
+    back unchanged.  The superscripts are plain characters, drawn outside ``$...$``."""
+    return unit_label(units)
 
 
 def symbol_tex(symbol: str) -> str:
@@ -112,7 +94,7 @@ def paper_value(claim: str) -> float:
 
 
 def fixed_conditions(attrs: dict, skip: str = "") -> str:
-    """The non-zero fixed parameters of a case, e.g. ``$w_{y2}$ = 60 m/s``, led by
+    """The non-zero fixed parameters of a case, e.g. ``$w_{y2}$ = 60 m s⁻¹``, led by
     ``no wind`` when no wind component is set.  ``skip`` (the swept field) is left out."""
     parts, windy = [], skip in ("wy2", "wz2")
     for field, (symbol, units) in FIELD_SYMBOLS.items():
@@ -130,7 +112,7 @@ def fixed_conditions(attrs: dict, skip: str = "") -> str:
 
 
 def case_wind(attrs: dict) -> tuple[float, float]:
-    """(w_y2, w_z2) [m/s] of a case: its ``wy2``/``wz2`` attributes where finite, else read
+    """(w_y2, w_z2) [m s⁻¹] of a case: its ``wy2``/``wz2`` attributes where finite, else read
     from its case name (``fp1_rho_wy20`` -> 20), else 0."""
     out = []
     for key in ("wy2", "wz2"):

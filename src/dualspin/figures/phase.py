@@ -36,7 +36,7 @@ FAILED_LABEL = "last point before the solver failed"
 
 
 def wind_label(wy2: float, wz2: float, units: str = "m s-1") -> str:
-    """Legend text of a steady wind in ``units`` (CF), e.g. ``$w_{y2}$ = 10 m/s``."""
+    """Legend text of a steady wind in ``units`` (CF), e.g. ``$w_{y2}$ = 10 m s⁻¹``."""
     def speed(value: float) -> str:
         return with_unit(f"{value:g}".replace("-", "\N{MINUS SIGN}"), units)
 

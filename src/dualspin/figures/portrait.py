@@ -1,8 +1,8 @@
 """Paper Fig. 7: the motion the paper calls a limit cycle, over its window and long after.
 
-:func:`limit_cycle_portrait` draws, from the hopf study, the motion at ρ = 0.35 kg/m³
+:func:`limit_cycle_portrait` draws, from the hopf study, the motion at ρ = 0.35 kg m⁻³
 that the paper calls a limit cycle of amplitude ≈ 1.6°: (a) the δ1–δ2 path [deg] and
-(b) the δ1–ωη path [deg, rad/s] over the paper's 7-s window, and (c) δ1 [deg] over a
+(b) the δ1–ωη path [deg, rad s⁻¹] over the paper's 7-s window, and (c) δ1 [deg] over a
 long run, with the 7-s window shaded, to show whether the oscillation persists.  A note
 under (a) gives the half-range of δ1 in the window (the paper's protocol), at the end of
 the long run and the paper's value; one legend below the figure explains the marks.
@@ -74,7 +74,7 @@ def _start_marker(ax, x: np.ndarray, y: np.ndarray) -> None:
 
 
 def limit_cycle_portrait(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:
-    """Fig. 7: the motion at the portrait density (0.35 kg/m³) of the first hopf Dataset
+    """Fig. 7: the motion at the portrait density (0.35 kg m⁻³) of the first hopf Dataset
     that has one.  Writes ``out_base.png`` and ``out_base.svg``."""
     who = "limit_cycle_portrait"
     ds = _portrait_dataset(datasets, who)

@@ -1,10 +1,11 @@
 """Numbers with their units as the figures print them.
 
 Every unit shown in a figure or in Table 3 comes from the dataset's CF unit string
-through :func:`~dualspin.figures.labels.unit_text`, so that one unit is spelled one way
-everywhere; this module only joins a number to it: ``26.23 deg``, ``0.289 kg/m³``, and
-no space before a degree sign should the unit be written ``°``.  Powers of ten are
-written out (``4.5×10⁻⁵``), never as ``4.5e-05``.
+through :func:`~dualspin.figures.labels.unit_text`, the spelling the report uses too
+(:func:`dualspin.units.unit_label`), so that one unit is spelled one way everywhere; this
+module only joins a number to it: ``0.289 kg m⁻³``, ``60 m s⁻¹``, and ``26.23°`` with no
+space before the degree sign.  Powers of ten are written out (``4.5×10⁻⁵``), never
+as ``4.5e-05``.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from __future__ import annotations
 import math
 import re
 
+from ..units import MINUS, SUPERSCRIPT
 from .labels import unit_text
 
 __all__ = ["with_unit", "quantity", "times_ten", "power_text", "duration_units", "MINUS",
@@ -20,8 +22,6 @@ __all__ = ["with_unit", "quantity", "times_ten", "power_text", "duration_units",
 #: The CF units of angles and times in the study outputs, for inputs that do not say.
 DEGREE = "degree"
 SECOND = "s"
-MINUS = "\N{MINUS SIGN}"
-_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 
 
 def with_unit(text: str, units: str | None) -> str:
@@ -42,7 +42,7 @@ def duration_units(units: str | None) -> str:
 
 def power_text(exponent: int) -> str:
     """``10⁻⁶`` for ``-6``."""
-    return "10" + str(int(exponent)).translate(_SUPERSCRIPT)
+    return "10" + str(int(exponent)).translate(SUPERSCRIPT)
 
 
 def times_ten(value: float, digits: int = 2) -> str:
@@ -61,6 +61,6 @@ def times_ten(value: float, digits: int = 2) -> str:
 
 
 def quantity(value, units: str | None, digits: int = 4) -> str:
-    """``value`` to ``digits`` significant digits with its unit: ``26.23 deg``;
+    """``value`` to ``digits`` significant digits with its unit: ``26.23°``;
     ``n/a`` for NaN or None."""
     return with_unit(times_ten(value, digits), units) if times_ten(value) != "n/a" else "n/a"

@@ -23,7 +23,7 @@ Marks on the sequence:
 * grey dashed lines (and bands): the refined brackets where the class changes
   (``transition_lower`` .. ``transition_upper``);
 * Figs. 6 and 8: the Hopf point of the equilibrium from its eigenvalues (hopf study,
-  matched to the sequence by case name) and the paper's ρ ≈ 0.5 kg/m³ (dotted);
+  matched to the sequence by case name) and the paper's ρ ≈ 0.5 kg m⁻³ (dotted);
 * Figs. 10 and 11: the critical value found by bisection (threshold study, matched by
   panel and swept parameter), the range of that value over the sign patterns of the
   initial state (light band), and the paper's value (dotted).
@@ -130,7 +130,7 @@ def split_inputs(datasets: list[xr.Dataset], who: str):
 
 
 def _wind(ds: xr.Dataset) -> tuple[float, float]:
-    """(w_y2, w_z2) [m/s] of a case (attributes, else its case name)."""
+    """(w_y2, w_z2) [m s⁻¹] of a case (attributes, else its case name)."""
     return case_wind(ds.attrs)
 
 
@@ -487,18 +487,18 @@ def _grid(datasets, out_base, who: str) -> None:
 # ----------------------------------------------------------------- the figures
 
 def density_sequence(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:
-    """Fig. 6: δ1 [deg] sampled after the transient versus air density ρ [kg/m³] (FP1).
+    """Fig. 6: δ1 [deg] sampled after the transient versus air density ρ [kg m⁻³] (FP1).
 
     Inputs: the projection sequence(s) in ρ and, optionally, the hopf analyses; the
     densities where the matching analysis finds the equilibrium linearly stable are
-    shaded, its Hopf point and the paper's ρ ≈ 0.5 kg/m³ marked.  Writes
+    shaded, its Hopf point and the paper's ρ ≈ 0.5 kg m⁻³ marked.  Writes
     ``out_base.png`` and ``out_base.svg``.
     """
     _single(datasets, out_base, "density_sequence", mark_hopf=True)
 
 
 def wind_density_sequences(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:
-    """Fig. 8: the δ1–ρ sequence at w_y2 = 0, 20, 40 m/s, one row each (ordered by wind),
+    """Fig. 8: the δ1–ρ sequence at w_y2 = 0, 20, 40 m s⁻¹, one row each (ordered by wind),
     sharing the ρ axis, each with its stable densities, its Hopf point and the paper's;
     the values in a note to the right of each row, one legend below.
 
@@ -520,14 +520,14 @@ def wind_density_sequences(datasets: list[xr.Dataset], out_base: str | os.PathLi
 
 
 def wind_sequence(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:
-    """Fig. 9: δ1 [deg] sampled after the transient versus w_y2 [m/s] with linear
+    """Fig. 9: δ1 [deg] sampled after the transient versus w_y2 [m s⁻¹] with linear
     aerodynamics (FP1).  Writes ``out_base.png`` and ``out_base.svg``."""
     _single(datasets, out_base, "wind_sequence", mark_hopf=False)
 
 
 def static_moment_sequences(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:
-    """Fig. 10 (FP2, cubic static moment): δ1 [deg] versus m_z2 at w_y2 = 60 m/s (a) and
-    w_z2 = 60 m/s (b), versus w_y2 (c) and w_z2 (d) [m/s] at m_z2 = 30.
+    """Fig. 10 (FP2, cubic static moment): δ1 [deg] versus m_z2 at w_y2 = 60 m s⁻¹ (a) and
+    w_z2 = 60 m s⁻¹ (b), versus w_y2 (c) and w_z2 (d) [m s⁻¹] at m_z2 = 30.
 
     Inputs: the four sequences (attribute ``panel``) and the threshold sets whose
     critical values are marked on the panel of the same letter.  Writes
@@ -537,8 +537,8 @@ def static_moment_sequences(datasets: list[xr.Dataset], out_base: str | os.PathL
 
 
 def damping_moment_sequences(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:
-    """Fig. 11 (FP2, cubic damping moment): δ1 [deg] versus m_zz2 at w_y2 = 60 m/s (a) and
-    w_z2 = 60 m/s (b), versus w_y2 (c) and w_z2 (d) [m/s] at m_zz2 = −25.
+    """Fig. 11 (FP2, cubic damping moment): δ1 [deg] versus m_zz2 at w_y2 = 60 m s⁻¹ (a) and
+    w_z2 = 60 m s⁻¹ (b), versus w_y2 (c) and w_z2 (d) [m s⁻¹] at m_zz2 = −25.
 
     Inputs as for Fig. 10.  Writes ``out_base.png`` and ``out_base.svg``.
     """

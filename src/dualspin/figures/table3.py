@@ -1,7 +1,7 @@
 """Paper Table 3: the Jacobian eigenvalues, paper against reproduction.
 
 The table (CSV and Markdown) lists, for every wind case and oscillation mode, the
-real part [1/s] and the imaginary part [rad/s] of the upper eigenvalue of the pair,
+real part [s⁻¹] and the imaginary part [rad s⁻¹] of the upper eigenvalue of the pair,
 as printed in the paper and as reproduced, their difference (reproduced − paper),
 the tolerance and the verdict.  The Markdown adds the paper's classification of each
 equilibrium (claims ``eig.<fp>.<case>.class``: a check whose value is 1 when the
@@ -69,7 +69,7 @@ def parse_claim(claim: str, reproduction: pd.DataFrame | None = None) -> dict:
 def eigenvalue_table(reproduction: pd.DataFrame) -> pd.DataFrame:
     """The Table 3 rows of ``reproduction`` (claims ``eig.*.re`` / ``eig.*.im``).
 
-    Columns: case (``<fp>_<wind>``), mode, part (``re`` [1/s] or ``im`` [rad/s]), paper,
+    Columns: case (``<fp>_<wind>``), mode, part (``re`` [s⁻¹] or ``im`` [rad s⁻¹]), paper,
     reproduced, difference (reproduced − paper), tolerance, verdict.  An extra column
     ``feature_point`` (upper case) is kept for the figure.  Errors are
     :class:`~dualspin.io.InputError` and name the table's file, when it was read from one
@@ -107,7 +107,7 @@ def eigenvalue_table(reproduction: pd.DataFrame) -> pd.DataFrame:
 
 def tolerance_text(text: str) -> str:
     """A tolerance of the reproduction table with its unit as the figures spell it:
-    ``±0.01 s-1`` -> ``±0.01 1/s``; ``±10 %`` and other forms unchanged."""
+    ``±0.01 s-1`` -> ``±0.01 s⁻¹``; ``±10 %`` and other forms unchanged."""
     match = TOLERANCE_PATTERN.match(text.strip())
     if match is None or match["unit"].strip() == "%":
         return text
@@ -185,7 +185,7 @@ def _write_text(path: str, text: str) -> None:
 
 
 def _case_legend(case: str) -> str:
-    """Legend text of a case id ``<fp>_<wind tag>``, e.g. ``$w_{y2}$ = 10 m/s``."""
+    """Legend text of a case id ``<fp>_<wind tag>``, e.g. ``$w_{y2}$ = 10 m s⁻¹``."""
     tag = case.split("_", 1)[1]
     if tag == "calm":
         return "no wind"
@@ -198,7 +198,7 @@ def _case_legend(case: str) -> str:
 
 
 def _eigenvalues(table: pd.DataFrame, column: str) -> pd.DataFrame:
-    """Eigenvalues from ``column`` as columns re [1/s] and im [rad/s] per (case, mode);
+    """Eigenvalues from ``column`` as columns re [s⁻¹] and im [rad s⁻¹] per (case, mode);
     pairs with a missing part are dropped."""
     wide = table.set_index(["case", "mode", "part"])[column].unstack("part")
     return wide.reindex(columns=["re", "im"]).dropna()
