@@ -101,7 +101,8 @@ _TEXT_UNITS = (
     ("kg/m^3", "kg m⁻³"), ("kg/m3", "kg m⁻³"), ("kg/m³", "kg m⁻³"), ("kg m-3", "kg m⁻³"),
     ("rad/s", "rad s⁻¹"), ("rad s-1", "rad s⁻¹"), ("m/s", "m s⁻¹"), ("m s-1", "m s⁻¹"),
     ("1/s", "s⁻¹"), ("s-1", "s⁻¹"), ("kg m2 s-1", "kg m² s⁻¹"), ("kg m2", "kg m²"),
-    ("rad-1", "rad⁻¹"), ("rad-2", "rad⁻²"), ("rad-3", "rad⁻³"), ("degrees", "°"), ("degree", "°"), ("deg", "°"),
+    ("rad-1", "rad⁻¹"), ("rad-2", "rad⁻²"), ("rad-3", "rad⁻³"), ("degrees", "°"), ("degree", "°"),
+    ("deg", "°"),
 )
 _NUMBER = r"(?:\d+(?:\.\d+)?(?:[eE][+-]?\d+)?)"
 _UNIT_AFTER = re.compile(
