@@ -30,6 +30,7 @@ import xarray as xr
 from dualspin import console
 from dualspin.cli import main
 from dualspin.io import read_dataset
+from dualspin.units import unit_label
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = str(ROOT / "config" / "config.yaml")
@@ -42,7 +43,8 @@ def _expected_claim(path: Path) -> str:
     """The first claim of a written Dataset as the result line should state it."""
     ds = read_dataset(path)
     value = float(ds["claim_value"].values[0])
-    return (f"{ds['claim'].values[0]} = {value:.4g} {ds['claim_unit'].values[0]} "
+    unit = unit_label(str(ds["claim_unit"].values[0]))
+    return (f"{ds['claim'].values[0]} = {value:.4g} {unit} "
             f"(1 of {ds.sizes['claim']} claims)")
 
 
@@ -127,7 +129,7 @@ def test_a_claim_without_a_value_says_why():
                      "claim_pass": ("claim", [np.nan]),
                      "claim_note": ("claim", ["no Hopf point on the branch found; rest"])},
                     coords={"claim": ["hopf.rho"]})
-    assert console.result_summary(ds) == "hopf.rho = nan kg m-3 (no Hopf point on the branch found)"
+    assert console.result_summary(ds) == "hopf.rho = nan kg m⁻³ (no Hopf point on the branch found)"
 
 
 # ------------------------------------------------------------------ compile notices

@@ -27,6 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .units import unit_label
+
 __all__ = ["ENGINE_LOGGER", "configure_logging", "is_notice", "ProgressBar", "result_summary",
            "done_line", "log_file"]
 
@@ -213,8 +215,8 @@ def _claim_text(ds, i: int) -> str:
     check, the first clause of the note where the value is NaN."""
     cid = str(ds["claim"].values[i])
     value = float(ds["claim_value"].values[i])
-    unit = str(ds["claim_unit"].values[i]) if "claim_unit" in ds else ""
-    text = f"{cid} = {_number(value)}" + (f" {unit}" if unit not in ("", "1") else "")
+    unit = unit_label(str(ds["claim_unit"].values[i])) if "claim_unit" in ds else ""
+    text = f"{cid} = {_number(value)}" + (f" {unit}" if unit else "")
     qualifiers = []
     if "claim_pass" in ds:
         passed = float(ds["claim_pass"].values[i])
