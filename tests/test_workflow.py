@@ -15,6 +15,7 @@ import re
 import shlex
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pandas as pd
@@ -204,6 +205,29 @@ def test_the_thread_count_reaches_the_study_jobs(tmp_path, package):
     commands, _ = study_commands("--cores", "1")      # capped at the cores given
     assert all(c.startswith("NUMBA_NUM_THREADS=1 dualspin run ") for c in commands), commands
     assert not (tmp_path / "results").exists()         # a dry run writes no slice
+
+
+def test_minus_j_is_the_number_of_cores_in_all(tmp_path):
+    """With the project's default profile, ``snakemake -j2`` never runs two 2-thread jobs
+    at once (they would need four cores), while ``-j4`` does."""
+    shutil.copytree(ROOT / "profiles", tmp_path / "profiles")
+    (tmp_path / "Snakefile").write_text(
+        'rule all:\n    input: "a", "b"\n\n'
+        'rule job:\n    output: "{n}"\n    threads: 2\n'
+        '    shell: "date +%s.%N > {output}.start; sleep 1.5; date +%s.%N > {output}"\n')
+    exe = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
+
+    def overlap(jobs: str) -> bool:
+        for name in ("a", "b", "a.start", "b.start"):
+            (tmp_path / name).unlink(missing_ok=True)
+        proc = subprocess.run([exe, jobs], cwd=tmp_path, capture_output=True, text=True,
+                              timeout=120)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        t = {n: float((tmp_path / n).read_text()) for n in ("a", "b", "a.start", "b.start")}
+        return t["a.start"] < t["b"] and t["b.start"] < t["a"]
+
+    assert not overlap("-j2")
+    assert overlap("-j4")
 
 
 def _files(path: Path) -> set[str]:
