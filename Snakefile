@@ -3,7 +3,7 @@
 #   snakemake -j2                            everything (results/, reports/) for config/config.yaml
 #   snakemake -j2 --configfile my.yaml       the cases of my.yaml, in place of config/config.yaml
 #   snakemake -j2 --configfile a.yaml b.yaml a.yaml and b.yaml merged, b.yaml's values winning
-#   snakemake -j4 --set-threads run_study=4  four threads for each study job (default 2)
+#   snakemake -j4 --set-threads run_study=4  four threads for each study job (default 1)
 #   snakemake --report reports/snakemake-report.html
 #
 # The science lives in config/config.yaml; every job writes one NetCDF file under results/.

@@ -197,12 +197,12 @@ def test_the_thread_count_reaches_the_study_jobs(tmp_path, package):
         return commands, threaded
 
     commands, threaded = study_commands()
-    assert all(c.startswith("NUMBA_NUM_THREADS=2 dualspin run ") for c in commands), commands
-    assert threaded == {"run_study"}
-    commands, threaded = study_commands("--set-threads", "run_study=1")
     assert all(c.startswith("NUMBA_NUM_THREADS=1 dualspin run ") for c in commands), commands
     assert threaded == set()
-    commands, _ = study_commands("--cores", "1")      # capped at the cores given
+    commands, threaded = study_commands("--set-threads", "run_study=2")
+    assert all(c.startswith("NUMBA_NUM_THREADS=2 dualspin run ") for c in commands), commands
+    assert threaded == {"run_study"}
+    commands, _ = study_commands("--set-threads", "run_study=2", "--cores", "1")  # capped
     assert all(c.startswith("NUMBA_NUM_THREADS=1 dualspin run ") for c in commands), commands
     assert not (tmp_path / "results").exists()         # a dry run writes no slice
 

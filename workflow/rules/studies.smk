@@ -11,7 +11,7 @@ wildcard_constraints:
 
 
 # A study job's numba pool (the batched integrations) has as many threads as Snakemake
-# gives the job, 2 unless `--set-threads run_study=N`; Snakemake caps it at --cores and
+# gives the job, 1 unless `--set-threads run_study=N`; Snakemake caps it at --cores and
 # sets the BLAS pools (OMP_NUM_THREADS, ...) to the same count.
 # Every job of the workflow writes its details to its log (`--log`, the study's progress
 # with timestamps; an error's traceback) and its one result line to standard output,
@@ -24,7 +24,7 @@ rule run_study:
         "results/{study}/{case}.nc",
     log:
         "results/logs/{study}/{case}.log",
-    threads: 2
+    threads: 1
     params:
         slice=lambda wc: slice_path(wc.study, wc.case),
         config_sha256=lambda wc: slice_sha256(wc.study, wc.case),
