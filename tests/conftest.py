@@ -60,3 +60,19 @@ def tiny_run(tmp_path_factory, tiny, package):
     proc = run_snakemake(workdir, tiny, package=package)
     assert proc.returncode == 0, proc.stderr[-4000:]
     return workdir
+
+
+@pytest.fixture
+def drawn(monkeypatch):
+    """The figures saved during the test (``style.save`` still writes the files)."""
+    from dualspin.figures import style
+
+    figures = []
+    original = style.save
+
+    def capture(fig, out_base):
+        figures.append(fig)
+        original(fig, out_base)
+
+    monkeypatch.setattr(style, "save", capture)
+    return figures

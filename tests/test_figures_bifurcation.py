@@ -16,26 +16,11 @@ from dualspin.cli import main
 from dualspin.figures import (FIGURES, critical_trajectory, damping_moment_sequences,
                               density_sequence, hopf_analysis, limit_cycle_portrait,
                               static_moment_sequences, wind_density_sequences, wind_sequence)
-from dualspin.figures import style
 from dualspin.figures.critical import DELTA_C_LABEL, DELTA_M_LABEL
 from dualspin.figures.labels import fixed_conditions, symbol_tex, unit_text
 from dualspin.figures.quantity import with_unit
 from dualspin.figures.sequences import match_hopf, panel_thresholds
 from dualspin.io import write_dataset
-
-
-@pytest.fixture
-def drawn(monkeypatch):
-    """The figures saved during the test (style.save still writes the files)."""
-    figures = []
-    original = style.save
-
-    def capture(fig, out_base):
-        figures.append(fig)
-        original(fig, out_base)
-
-    monkeypatch.setattr(style, "save", capture)
-    return figures
 
 
 def assert_png_svg(base) -> None:

@@ -21,7 +21,6 @@ from dualspin.figures import (critical_trajectory, damping_moment_sequences,
                               density_sequence, equilibrium_branches, hopf_analysis,
                               limit_cycle_portrait, phase_portraits, static_moment_sequences,
                               table3_comparison, wind_density_sequences, wind_sequence)
-from dualspin.figures import style
 from dualspin.figures.labels import unit_text
 from test_figures import branch_dataset, phase_dataset, reproduction_frame
 
@@ -39,20 +38,6 @@ def times_ten(value: float) -> str:
     """``4.0×10⁻⁵``: two significant digits and a written power of ten."""
     mantissa, exponent = f"{value:.1e}".split("e")
     return f"{mantissa}×10{str(int(exponent)).translate(TO_SUPERSCRIPT)}"
-
-
-@pytest.fixture
-def drawn(monkeypatch):
-    """The figures saved during the test (style.save still writes the files)."""
-    figures = []
-    original = style.save
-
-    def capture(fig, out_base):
-        figures.append(fig)
-        original(fig, out_base)
-
-    monkeypatch.setattr(style, "save", capture)
-    return figures
 
 
 def visible_axes(fig):
