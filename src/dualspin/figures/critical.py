@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..io import scalar_value
+from ..io import flag_codes, scalar_value
 from . import legend, style
 from .labels import axis_label, paper_value, unit_text
 from .quantity import DEGREE, duration_units, quantity
@@ -90,11 +90,8 @@ def _stop(ds: xr.Dataset, name: str) -> str:
     """The meaning of the status variable ``name`` (CF flags), or ``""`` without one."""
     if name not in ds.variables:
         return ""
-    var = ds[name]
-    meanings = str(var.attrs.get("flag_meanings", "")).split()
-    values = [int(v) for v in np.atleast_1d(var.attrs.get("flag_values", range(len(meanings))))]
-    code = int(np.asarray(var.values).ravel()[0])
-    return meanings[values.index(code)] if code in values and len(values) == len(meanings) else ""
+    code = int(np.asarray(ds[name].values).ravel()[0])
+    return next((m for m, c in flag_codes(ds[name]).items() if c == code), "")
 
 
 def _runs(ds: xr.Dataset) -> list[_Run]:

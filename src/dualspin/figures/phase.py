@@ -23,6 +23,7 @@ from matplotlib.lines import Line2D
 
 from . import legend, style
 from .labels import axis_label
+from ..io import flag_codes
 from .quantity import DEGREE, duration_units, with_unit
 
 __all__ = ["phase_portraits", "wind_label"]
@@ -55,11 +56,8 @@ def _failed(ds: xr.Dataset, run: int) -> bool:
     """Whether the solver failed on ``run`` (its ``status`` flagged ``failed``)."""
     if "status" not in ds.variables:
         return False
-    var = ds["status"]
-    meanings = str(var.attrs.get("flag_meanings", "")).split()
-    values = np.atleast_1d(var.attrs.get("flag_values", np.arange(len(meanings))))
-    codes = [int(v) for v, m in zip(values, meanings) if m == "failed"]
-    return int(var.values[run]) in codes
+    code = flag_codes(ds["status"]).get("failed")
+    return code is not None and int(ds["status"].values[run]) == code
 
 
 def _run_label(ds: xr.Dataset, run: int) -> str:

@@ -50,6 +50,7 @@ import xarray as xr
 
 from . import legend, style
 from .hopf import growth_rate, stable_intervals
+from ..io import flag_codes
 from .labels import (COMPONENT_NAMES, FIELD_SYMBOLS, axis_label, case_wind, fixed_conditions,
                      paper_value, symbol_tex)
 from .quantity import DEGREE, duration_units, quantity, times_ten, with_unit
@@ -390,11 +391,8 @@ def _search_failed(ds: xr.Dataset, i: int) -> bool:
     (``critical_status`` flagged ``failed``)."""
     if "critical_status" not in ds.variables:
         return False
-    var = ds["critical_status"]
-    meanings = str(var.attrs.get("flag_meanings", "")).split()
-    values = np.atleast_1d(var.attrs.get("flag_values", np.arange(len(meanings))))
-    codes = [int(v) for v, m in zip(values, meanings) if m == "failed"]
-    return bool(codes) and int(np.atleast_1d(var.values)[i]) in codes
+    code = flag_codes(ds["critical_status"]).get("failed")
+    return code is not None and int(np.atleast_1d(ds["critical_status"].values)[i]) == code
 
 
 def _panel_letter(ax, ds: xr.Dataset, index: int) -> None:

@@ -50,7 +50,7 @@ from .errors import InputError
 from .provenance import provenance_attrs
 
 __all__ = ["write_dataset", "read_dataset", "atomic_path", "scalar_value", "source_of",
-           "require_variables"]
+           "require_variables", "flag_codes"]
 
 
 #: Name of the index dimension of a dimension labelled by strings (``claim`` -> ``claim_index``).
@@ -247,3 +247,11 @@ def scalar_value(ds: xr.Dataset, name: str) -> float:
     except (IndexError, TypeError, ValueError):
         return float("nan")
     return v if np.isfinite(v) else float("nan")
+
+
+def flag_codes(var: xr.DataArray) -> dict[str, int]:
+    """Meaning -> code of a CF flag variable (``flag_meanings``, ``flag_values``; without
+    ``flag_values`` the codes are 0, 1, ...); ``{}`` when the two lists do not match."""
+    meanings = str(var.attrs.get("flag_meanings", "")).split()
+    values = np.atleast_1d(var.attrs.get("flag_values", np.arange(len(meanings))))
+    return {m: int(v) for v, m in zip(values, meanings)} if len(values) == len(meanings) else {}

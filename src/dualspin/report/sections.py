@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..io import scalar_value
+from ..io import flag_codes, scalar_value
 from .. import config as cfg
 from ..figures.labels import FIELD_SYMBOLS, case_wind, symbol_tex
 from ..io.provenance import DOI, REFERENCE, git_commit, package_versions
@@ -212,7 +212,7 @@ def _sequence_findings(entry: DatasetEntry) -> str:
     else:
         text += "no values"
     if "status" in ds.variables and values.size:
-        codes = _flag_codes(ds["status"])
+        codes = flag_codes(ds["status"])
         status = np.asarray(ds["status"].values)
         n_div = int((status == codes["diverged"]).sum()) if "diverged" in codes else 0
         text += f"; {n_div} of {values.size} runs diverged"
@@ -265,7 +265,7 @@ def _critical_findings(entry: DatasetEntry) -> str:
     t_div = scalar_value(ds, "t_diverged")
     if math.isfinite(t_div):
         text += f"; the run diverged at t = {num(t_div, 3)} s"
-    elif "status" in ds.variables and _flag_codes(ds["status"]).get("failed") == \
+    elif "status" in ds.variables and flag_codes(ds["status"]).get("failed") == \
             int(np.asarray(ds["status"].values).ravel()[0]):
         text += (f"; the solver could not finish the run (stopped at t = "
                  f"{num(scalar_value(ds, 't_stop'), 3)} s)")
@@ -283,13 +283,6 @@ def _critical_findings(entry: DatasetEntry) -> str:
     return text + "."
 
 
-def _flag_codes(var: xr.DataArray) -> dict[str, int]:
-    """Meaning -> code of a CF flag variable (``flag_values``, ``flag_meanings``)."""
-    meanings = str(var.attrs.get("flag_meanings", "")).split()
-    values = np.atleast_1d(var.attrs.get("flag_values", np.arange(len(meanings))))
-    return {m: int(v) for v, m in zip(values, meanings)} if len(values) == len(meanings) else {}
-
-
 #: The studies that integrate trajectories, in the order of the pipeline.
 TRAJECTORY_STUDIES = ("phase_trajectories", "projection_sequence", "threshold",
                       "critical_trajectory", "hopf")
@@ -303,7 +296,7 @@ def _trajectory_counts(ds: xr.Dataset) -> tuple[int, int] | None:
         if var.attrs.get("status_of") != "trajectory":
             continue
         found = True
-        codes = _flag_codes(var)
+        codes = flag_codes(var)
         values = np.asarray(var.values).ravel()
         integrated = values != codes["not_integrated"] if "not_integrated" in codes \
             else np.ones(values.size, bool)
