@@ -47,7 +47,7 @@ from ..engine.stability import sorted_eigenvalues
 from ..model import STATE_NAMES, RocketParameters, jacobian, rhs, total_angle_of_attack
 from ..model.compiled import PARAMETER_NAMES, rocket_divergence_compiled, rocket_rhs_compiled
 from . import outcomes
-from .outcomes import NOT_INTEGRATED
+from .outcomes import NOT_INTEGRATED, attrs
 
 __all__ = ["rocket_system", "rocket_compiled_system", "ClaimSet", "wind_tag",
            "parameters_from_slice", "case_parameters", "sign_combinations", "parameter_grid",
@@ -103,11 +103,6 @@ def parameter_grid(start: float, stop: float, step: float) -> np.ndarray:
     """``start, start ± step, …`` towards ``stop`` (included when on the grid); ``step > 0``."""
     n = int(math.floor(abs(stop - start) / step + 1e-9)) + 1
     return start + math.copysign(step, stop - start) * np.arange(n)
-
-
-def attrs(long_name: str, units: str) -> dict[str, str]:
-    """NetCDF variable attributes."""
-    return {"long_name": long_name, "units": units}
 
 
 #: CF standard names of the model fields that have one (CF standard name table).

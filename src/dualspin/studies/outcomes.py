@@ -92,8 +92,8 @@ def detection_bound(slice_: dict) -> float:
     return cfg.divergence_bound(slice_) - DETECTION_MARGIN
 
 
-def _attrs(long_name: str, units: str) -> dict[str, str]:
-    # As common.attrs, which cannot be imported here: common imports this module.
+def attrs(long_name: str, units: str) -> dict[str, str]:
+    """NetCDF variable attributes (``studies.common`` re-exports this)."""
     return {"long_name": long_name, "units": units}
 
 
@@ -106,14 +106,14 @@ def trajectory_status(dims, status, long_name: str, *, skippable: bool = False) 
     status = np.asarray(status, np.int8)
     skipped = skippable or bool(np.any(status == NOT_INTEGRATED))
     flags = SKIPPABLE_TRAJECTORY_FLAGS if skipped else TRAJECTORY_FLAGS
-    return (dims, status, {**_attrs(long_name, "1"), **flags})
+    return (dims, status, {**attrs(long_name, "1"), **flags})
 
 
 def stop_time(dims, status, final_time, long_name: str = "time the integration stopped "
               "(divergence or solver failure; NaN if it reached the end)") -> tuple:
     """A Dataset variable: ``final_time`` [s] where the run stopped early, NaN elsewhere."""
     status = np.asarray(status)
-    return (dims, np.where(status != REACHED_END, final_time, np.nan), _attrs(long_name, "s"))
+    return (dims, np.where(status != REACHED_END, final_time, np.nan), attrs(long_name, "s"))
 
 
 def threshold_status(dims, bracketed, failed, long_name: str) -> tuple:
@@ -122,13 +122,13 @@ def threshold_status(dims, bracketed, failed, long_name: str) -> tuple:
     failed, bracketed = np.asarray(failed, bool), np.asarray(bracketed, bool)
     code = np.where(failed, SEARCH_FAILED,
                     np.where(bracketed, BRACKETED, NO_CHANGE)).astype(np.int8)
-    return (dims, code, {**_attrs(long_name, "1"), **_flags(THRESHOLD_MEANINGS, "threshold")})
+    return (dims, code, {**attrs(long_name, "1"), **_flags(THRESHOLD_MEANINGS, "threshold")})
 
 
 def reasons(dims, values, long_name: str) -> tuple:
     """A Dataset variable of strings (``""`` where there is nothing to say)."""
     return (dims, np.asarray(values, dtype=object).astype(str).astype(object),
-            _attrs(long_name, "1"))
+            attrs(long_name, "1"))
 
 
 def run_log(parts: list[tuple[ThresholdBracket, dict[str, np.ndarray]]], value_units: str,
@@ -153,14 +153,14 @@ def run_log(parts: list[tuple[ThresholdBracket, dict[str, np.ndarray]]], value_u
     def join(arrays, dtype=float):
         return np.concatenate(arrays).astype(dtype) if arrays else np.zeros(0, dtype)
 
-    value_attrs = _attrs("value of the swept parameter", value_units)
+    value_attrs = attrs("value of the swept parameter", value_units)
     if value_comment:
         value_attrs["comment"] = value_comment
     out = {"run_value": ("run", join(value), value_attrs),
-           "run_end_time": ("run", join(end), _attrs("end time of the run", "s")),
+           "run_end_time": ("run", join(end), attrs("end time of the run", "s")),
            "run_status": trajectory_status("run", join(status, np.int8),
                                            "how the run of the threshold search ended"),
-           "run_t_stop": ("run", join(t_stop), _attrs("time the run stopped (divergence or "
+           "run_t_stop": ("run", join(t_stop), attrs("time the run stopped (divergence or "
                                                      "solver failure; NaN if it reached the "
                                                      "end)", "s"))}
     for name, long_name in label_names.items():
@@ -169,6 +169,6 @@ def run_log(parts: list[tuple[ThresholdBracket, dict[str, np.ndarray]]], value_u
         if data.dtype.kind in "OUS":
             out[f"run_{name}"] = reasons("run", data, long_name)
         else:
-            out[f"run_{name}"] = ("run", data, _attrs(long_name, "1"))
+            out[f"run_{name}"] = ("run", data, attrs(long_name, "1"))
     return out
 
