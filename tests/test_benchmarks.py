@@ -1,0 +1,91 @@
+"""The benchmark of record runs on its cheapest path and skips peers that are not installed.
+
+Nothing is timed here: the benchmark runs in a child process on a few trajectories, with
+numbalsoda, JAX and diffrax hidden behind packages that fail to import, so that the test
+behaves alike whether the peers are installed or not.  What the output says is checked
+against the engine and SciPy run in this process.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from dualspin import config as cfg
+from dualspin.engine.batch import integrate_batch
+from dualspin.model import rhs
+from dualspin.model.compiled import parameter_vector
+from dualspin.studies.common import rocket_compiled_system
+
+ROOT = Path(__file__).resolve().parents[1]
+SCRIPT = ROOT / "benchmarks" / "bench_integrators.py"
+PEERS = ("numbalsoda", "jax", "diffrax")
+N = 4
+
+
+def _run_hidden_peers(tmp_path, *args):
+    """Run the benchmark with every peer package replaced by one that fails to import."""
+    for name in PEERS:
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "__init__.py").write_text(
+            f"raise ImportError('{name} hidden by the test')\n")
+    env = dict(os.environ, PYTHONPATH=str(tmp_path))
+    return subprocess.run([sys.executable, str(SCRIPT), *args], capture_output=True, text=True,
+                          env=env, cwd=ROOT, timeout=120)
+
+
+def _row(out: str, name: str) -> list[str] | None:
+    for line in out.splitlines():
+        cells = line.split("  ")
+        if cells and cells[0].strip() == name:
+            return [c.strip() for c in cells if c.strip()]
+    return None
+
+
+def test_cheapest_path_reports_engine_and_skips_missing_peers(tmp_path, config):
+    done = _run_hidden_peers(tmp_path, "--quick", "--only", "engine,numbalsoda,diffrax",
+                             "--n", str(N), "--repeats", "1", "--sizes", "2")
+    assert done.returncode == 0, done.stderr
+    out = done.stdout
+    for method in ("numbalsoda-dop853", "numbalsoda-lsoda", "diffrax-dopri8"):
+        assert re.search(rf"^- {method}: skipped, \w+ is not installed", out, re.M), out
+        assert _row(out, method) is None
+
+    # The engine's error against a reference computed here with the NumPy rhs.
+    base = cfg.parameters_for(config, "FP2")
+    x0 = cfg.initial_state(config)
+    winds = np.linspace(0.0, 60.0, N)
+    sol = integrate_batch(rocket_compiled_system(),
+                          parameter_vector(base.replace(wy2=winds), cfg.divergence_bound(config)),
+                          x0, 7.0, rtol=1e-10, atol=1e-12)
+    ref = np.array([solve_ivp(lambda _t, x, p=base.replace(wy2=float(w)): rhs(x, p), (0.0, 7.0),
+                              x0, method="DOP853", rtol=1e-13, atol=1e-15).y[:, -1]
+                    for w in winds])
+    expected = np.max(np.abs(sol.final_state - ref))
+    row = _row(out, "engine-1t")
+    assert row is not None, out
+    error, compared = float(row[-3]), int(row[-2])
+    assert compared == N
+    assert abs(error - expected) <= 0.01 * expected + 1e-14, (error, expected)
+    assert row[-1] == ("yes" if error <= 2.2e-10 else "no")
+    assert _row(out, "engine-2t") is not None or "engine-2t: skipped" in out
+
+    # The evaluation count is the method's 12 per step attempt plus 2, from the engine's counts.
+    evals = 12 * (sol.n_steps + sol.n_rejected) + 2
+    assert (f"evaluations per trajectory: mean {evals.mean():.1f}, min {evals.min()}, "
+            f"max {evals.max()}") in out
+    scaling = _row(out, "2")
+    assert scaling is not None and scaling[1] == "1", out
+    assert out.count("load average") == 2
+
+
+def test_unknown_method_is_refused_with_the_allowed_names(tmp_path):
+    done = _run_hidden_peers(tmp_path, "--only", "engine,rk45")
+    assert done.returncode == 2
+    assert "'rk45'" in done.stderr and "engine-2t" in done.stderr and "scipy-numba" in done.stderr
