@@ -155,3 +155,37 @@ def test_parameter_vector_batches(fp2):
     assert pv.shape == (3, len(PARAMETER_NAMES))
     assert np.all(pv[:, PARAMETER_NAMES.index("wy2")] == [0.0, 20.0, 40.0])
     assert np.all(pv[:, PARAMETER_NAMES.index("divergence_bound")] == np.pi / 2)
+
+
+@pytest.mark.parametrize("lift_wind", ["axial", "as_printed"])
+def test_compiled_jacobian_matches_the_numpy_jacobian_and_the_compiled_rhs(fp1, fp2, lift_wind):
+    """The compiled Jacobian against the analytic NumPy one and against central differences
+    of the compiled right-hand side, with every term of eq. 17 switched on; and at the
+    origin, where the δ² terms have the 0/0 limit δ/sin δ → 1."""
+    from dualspin.model.compiled import (parameter_vector, rocket_jacobian_compiled,
+                                         rocket_rhs_compiled)
+
+    def compiled_differences(x, pv, h=1e-6):
+        cols = []
+        for e in np.eye(4):
+            plus, minus = np.empty(4), np.empty(4)
+            rocket_rhs_compiled(x + h * e, pv, plus)
+            rocket_rhs_compiled(x - h * e, pv, minus)
+            cols.append((plus - minus) / (2 * h))
+        return np.stack(cols, axis=-1)
+
+    rng = np.random.default_rng(11)
+    for base in (fp1, fp2):
+        for _ in range(10):
+            p = base.replace(
+                wy2=rng.uniform(-60, 60), wz2=rng.uniform(-60, 60), wx2=rng.uniform(-20, 20),
+                cm_alpha3=rng.uniform(-40, 40), cm_q3=rng.uniform(-40, 40),
+                canard_force=rng.uniform(-0.5, 0.5), canard_moment=rng.uniform(-0.2, 0.2),
+                canard_roll=rng.uniform(-np.pi, np.pi), canard_spin_momentum=rng.uniform(-1, 1),
+                lift_wind=lift_wind)
+            pv = parameter_vector(p)
+            for x in (rng.uniform([-0.6, -0.6, -3, -3], [0.6, 0.6, 3, 3]), np.zeros(4)):
+                out = np.full((4, 4), np.nan)
+                rocket_jacobian_compiled(x, pv, out)
+                np.testing.assert_allclose(out, jacobian(x, p), rtol=1e-12, atol=1e-12)
+                np.testing.assert_allclose(out, compiled_differences(x, pv), rtol=1e-6, atol=1e-6)

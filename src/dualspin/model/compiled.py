@@ -2,7 +2,9 @@ r"""The angular-motion right-hand side as a compiled kernel for batched integrat
 
 The equations are those of :mod:`dualspin.model.equations` (``docs/model.md``, eq. 17),
 written for one state at a time so that numba can compile them; the batched integrator
-of the engine calls :func:`rocket_rhs_compiled` once per stage per trajectory.
+of the engine calls :func:`rocket_rhs_compiled` once per stage per trajectory, and the
+variational equations of the periodic-orbit analysis call :func:`rocket_jacobian_compiled`
+beside it.
 
 A parameter set travels as one float64 vector ordered as :data:`PARAMETER_NAMES`:
 the fields of :class:`~dualspin.model.RocketParameters` (SI units, see its table),
@@ -27,8 +29,8 @@ from numba import njit
 from .parameters import FIELD_SPECS, RocketParameters
 
 __all__ = ["PARAMETER_NAMES", "parameter_vector", "rocket_rhs_compiled",
-           "rocket_divergence_compiled", "rocket_delta1_rate_compiled",
-           "rocket_delta2_rate_compiled"]
+           "rocket_jacobian_compiled", "rocket_divergence_compiled",
+           "rocket_delta1_rate_compiled", "rocket_delta2_rate_compiled"]
 
 #: Order of the entries of a compiled parameter vector.
 PARAMETER_NAMES: tuple[str, ...] = tuple(FIELD_SPECS) + ("lift_wind_axial", "divergence_bound")
@@ -104,6 +106,81 @@ def rocket_rhs_compiled(x, p, out):
               - P * wz + wz * wz * t2 - K * vr2 * p[_CM] * sg)
     out[3] = (K * (-vr * vry * mz - ell * vr * wz * mzz - vrz * magnus)
               + P * we - wz * we * t2 + K * vr2 * p[_CM] * cg)
+
+
+@njit
+def rocket_jacobian_compiled(x, p, out):
+    r"""Write the Jacobian ``out[i, j] = ∂f_i/∂x_j`` of eq. 17 at the state ``x`` into ``out`` (4, 4).
+
+    Units: row ``i`` is in the unit of ``dx_i/dt``, column ``j`` per unit of ``x_j``
+    (1/s, rad/s per rad/s, 1/s², 1/s).  The terms are those of
+    :func:`dualspin.model.equations.jacobian`: with ``δ = arccos(c1 c2)``,
+    ``∂(δ²)/∂δ1 = 2 δ s1 c2 / sin δ`` and ``∂(δ²)/∂δ2 = 2 δ c1 s2 / sin δ``
+    (``δ / sin δ → 1`` as ``δ → 0``), ``∂v_rη/∂δ2 = 0``, and the rate columns
+    ``∂ω_η'/∂ω_η = −K L v_r m_zz``, ``∂ω_η'/∂ω_ζ = −P + 2 ω_ζ t2``,
+    ``∂ω_ζ'/∂ω_η = P − ω_ζ t2``, ``∂ω_ζ'/∂ω_ζ = −K L v_r m_zz − ω_η t2``.
+    """
+    c1, s1 = math.cos(x[0]), math.sin(x[0])
+    c2, s2 = math.cos(x[1]), math.sin(x[1])
+    t2 = s2 / c2
+    we, wz = x[2], x[3]
+    wy2, wz2 = p[_WY], p[_WZ]
+    u = p[_SPEED] - p[_WX]
+    vr = math.sqrt(u * u + wy2 * wy2 + wz2 * wz2)
+    q = p[_RHO] * math.pi * p[_DIAM] ** 2 / 8.0
+    K = q * p[_LEN] / p[_A]
+    P = (p[_CA] * p[_SPIN] + p[_CFW]) / p[_A]
+    vry = -u * s1 - wy2 * c1
+    vrz = -u * c1 * s2 + wy2 * s1 * s2 - wz2 * c2
+    vrx = u * c1 * c2 - wy2 * s1 * c2 - wz2 * s2
+    delta = _total_angle(c1, s1, c2, s2)
+    delta_over_sin = delta / math.sin(delta) if delta != 0.0 else 1.0
+    mz3, mzz3 = p[_MZ2], p[_MZZ2]
+    mz = p[_MZ0] + mz3 * delta * delta
+    mzz = p[_MZZ0] + mzz3 * delta * delta
+    # Partial derivatives of the air-relative velocity components (∂v_rη/∂δ2 = 0).
+    vrx_1 = -u * s1 * c2 - wy2 * c1 * c2
+    vrx_2 = -u * c1 * s2 + wy2 * s1 * s2 - wz2 * c2
+    vry_1 = -u * c1 + wy2 * s1
+    vrz_1 = u * s1 * s2 + wy2 * c1 * s2
+    vrz_2 = -u * c1 * c2 + wy2 * s1 * c2 + wz2 * s2
+    dsq_1 = 2.0 * s1 * c2 * delta_over_sin
+    dsq_2 = 2.0 * c1 * s2 * delta_over_sin
+    if p[_AXIAL] != 0.0:
+        kz = vrx
+        ky_1, ky_2, kz_1, kz_2 = vrx_1, vrx_2, vrx_1, vrx_2
+    else:
+        kz = vrz
+        ky_1, ky_2, kz_1, kz_2 = vry_1, 0.0, vrz_1, vrz_2
+    cg, sg = math.cos(p[_GAMMA]), math.sin(p[_GAMMA])
+    cy, cn, vr2 = p[_CY], p[_CN], vr * vr
+    fz = q * p[_CD] * vr * wz2 + q * cy * (vr2 * s2 + kz * wz2) + q * vr2 * cn * c2 * sg
+    fy_1 = q * cy * (vr2 * c2 * c1 + ky_1 * wy2) + q * vr2 * cn * (-s1 * cg - c1 * s2 * sg)
+    fy_2 = q * cy * (-vr2 * s2 * s1 + ky_2 * wy2) + q * vr2 * cn * (-s1 * c2 * sg)
+    fz_1 = q * cy * (kz_1 * wz2)
+    fz_2 = q * cy * (vr2 * c2 + kz_2 * wz2) - q * vr2 * cn * s2 * sg
+    mv = p[_MASS] * p[_SPEED]
+    ell, magnus = p[_LDAMP], p[_DIAM] * p[_SPIN] * p[_MY]
+    out[0, 0] = -fy_1 / mv
+    out[0, 1] = wz * s2 / (c2 * c2) - fy_2 / mv
+    out[0, 2] = 0.0
+    out[0, 3] = 1.0 / c2
+    out[1, 0] = -(fz_1 * c1 + fz * s1) / (mv * c1 * c1)
+    out[1, 1] = -fz_2 / (mv * c1)
+    out[1, 2] = -1.0
+    out[1, 3] = 0.0
+    out[2, 0] = K * (vr * (vrz_1 * mz + vrz * mz3 * dsq_1) - ell * vr * we * mzz3 * dsq_1
+                     - vry_1 * magnus)
+    out[3, 0] = K * (-vr * (vry_1 * mz + vry * mz3 * dsq_1) - ell * vr * wz * mzz3 * dsq_1
+                     - vrz_1 * magnus)
+    out[2, 1] = (K * (vr * (vrz_2 * mz + vrz * mz3 * dsq_2) - ell * vr * we * mzz3 * dsq_2)
+                 + wz * wz / (c2 * c2))
+    out[3, 1] = (K * (-vr * vry * mz3 * dsq_2 - ell * vr * wz * mzz3 * dsq_2 - vrz_2 * magnus)
+                 - wz * we / (c2 * c2))
+    out[2, 2] = -K * ell * vr * mzz
+    out[2, 3] = -P + 2.0 * wz * t2
+    out[3, 2] = P - wz * t2
+    out[3, 3] = -K * ell * vr * mzz - we * t2
 
 
 @njit
