@@ -193,14 +193,14 @@ def compare(args, workload, max_threads):
     print(f"\n## Integrators: {n} FP2 trajectories of {workload.t_end:g} s, "
           f"rtol {RTOL:g}, atol {ATOL:g}\n")
     print(table(["method", "what", "threads", "trajectories timed", "min [s]", "median [s]",
-                 f"x {BASELINE} (min)", "set-up [s]", "max error", "on",
+                 f"x {BASELINE} (min)", "set-up [s]", "max error", "compared",
                  f"<= {ACCURACY:g}"], rows, args.markdown))
     print(f"\nTimes are wall seconds for all {n} trajectories over {args.repeats} interleaved "
           f"rounds; a method timed on fewer trajectories is scaled linearly to {n} "
           "(extrapolated). Set-up: compile or cache load before the first timed run, apart. "
           f"Every method at rtol {RTOL:g}, atol {ATOL:g} (equal tolerances, errors shown, not "
           f"tuned to equal error). Max error: largest |final state - reference| [rad, rad/s] "
-          f"over the trajectories in 'on', the reference being solve_ivp DOP853 at rtol "
+          f"over the trajectories 'compared', the reference being solve_ivp DOP853 at rtol "
           f"{REF_RTOL:g}, atol {REF_ATOL:g} ({ref_seconds:.1f} s).")
     for note in notes:
         print(f"- {note}")
