@@ -2,16 +2,30 @@
 
 from __future__ import annotations
 
+import ast
+import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.integrate
 
-from dualspin.engine import (ShootingError, continue_cycles_from_hopf, detect_hopf, monodromy,
-                             refine_hopf, shoot_periodic_orbit)
+from dualspin.engine import (ShootingError, System, continue_cycles_from_hopf, detect_hopf,
+                             monodromy, periodic, refine_hopf, sample_orbit, shoot_periodic_orbit)
+from dualspin.engine._dop853 import driver_key
+from dualspin.engine.variational import (variational_parameters, variational_start,
+                                         variational_system)
+from dualspin.model import jacobian, rhs
 from dualspin.model.classic import lorenz_hopf_r
+from dualspin.model.compiled import PARAMETER_NAMES, parameter_vector, rocket_jacobian_compiled
+from dualspin.studies.common import rocket_compiled_system, rocket_system
 from isolated import outcomes
 from systems import BAUTIN, BRUSSELATOR, LORENZ
+
+ROCKET = rocket_system()
+#: The rocket without its compiled counterpart: the SciPy fallback of the periodic analysis.
+ROCKET_SCIPY = dataclasses.replace(ROCKET, compiled=None, jacobian_compiled=None, pack=None)
 
 
 def _brusselator_divergence(x, p):
@@ -179,3 +193,133 @@ def test_non_finite_parameters_and_arguments_get_messages_that_name_them():
         kind, message = res[label]
         assert kind == "ValueError" and text in message, (label, kind, message)
         assert "is an equilibrium" not in message
+
+
+@pytest.fixture
+def no_scipy_integration(monkeypatch):
+    """Make any call of SciPy's solve_ivp an error: the compiled path must not use it."""
+    def refuse(*args, **kwargs):
+        raise AssertionError("solve_ivp called on a system with a compiled counterpart")
+
+    monkeypatch.setattr(scipy.integrate, "solve_ivp", refuse)
+    monkeypatch.setattr(periodic, "solve_ivp", refuse, raising=False)   # a name bound at import
+
+
+@pytest.fixture(scope="module")
+def rocket_hopf(fp1):
+    return refine_hopf(ROCKET, fp1, "density", (0.25, 0.33), np.zeros(4))
+
+
+def test_variational_system_is_the_model_s_and_keeps_an_on_disk_cache_key(fp1):
+    """z = (x, vec Φ, y): x' = f, Φ' = J Φ, y' = J y + (f(p₊) − f(p₋))/(2h), against the
+    NumPy model; built once per kernel pair, and tied to source files so that its driver
+    can be loaded from Numba's cache in a later process."""
+    ext = variational_system(rocket_compiled_system(), rocket_jacobian_compiled)
+    assert variational_system(rocket_compiled_system(), rocket_jacobian_compiled) is ext
+    assert driver_key(ext.rhs) is not None
+    assert ext.dimension == 4 + 16 + 4 and ext.n_parameters == 3 * len(PARAMETER_NAMES) + 1
+    rng = np.random.default_rng(3)
+    p = fp1.replace(wy2=20.0, cm_alpha3=15.0, cm_q3=-4.0, density=0.4)
+    h = 1e-4
+    p_plus, p_minus = p.replace(density=0.4 + h), p.replace(density=0.4 - h)
+    x = rng.uniform(-0.3, 0.3, 4) * [1, 1, 5, 5]
+    phi, y = rng.normal(size=(4, 4)), rng.normal(size=4)
+    z = np.concatenate([x, phi.ravel(), y])
+    J = jacobian(x, p)
+    for P, fmu in ((variational_parameters(parameter_vector(p), parameter_vector(p_plus),
+                                           parameter_vector(p_minus), h),
+                    (rhs(x, p_plus) - rhs(x, p_minus)) / (2 * h)),
+                   (variational_parameters(parameter_vector(p)), np.zeros(4))):
+        out = np.full(24, np.nan)
+        ext.rhs(z, P, out)
+        np.testing.assert_allclose(out[:4], rhs(x, p), rtol=1e-13, atol=1e-13)
+        np.testing.assert_allclose(out[4:20].reshape(4, 4), J @ phi, rtol=1e-12, atol=1e-11)
+        np.testing.assert_allclose(out[20:], J @ y + fmu, rtol=1e-9, atol=1e-9)
+    np.testing.assert_array_equal(variational_start(x), np.concatenate([x, np.eye(4).ravel(),
+                                                                        np.zeros(4)]))
+
+
+def test_rocket_flow_is_the_same_by_the_compiled_integrator_and_by_scipy(rocket_hopf, fp1,
+                                                                         monkeypatch):
+    """The state, monodromy, ∂φ_T/∂μ and dense samples near the rocket's Hopf cycle: the
+    compiled path (which never calls solve_ivp) against SciPy's DOP853 on the NumPy model."""
+    h = rocket_hopf
+    p = fp1.replace(density=h.value)
+    x0, T = h.state + 0.05 * h.eigenvector.real, h.period
+    dmu = 1e-7
+    param = (p.replace(density=h.value + dmu), p.replace(density=h.value - dmu), dmu)
+    times = np.linspace(0.0, T, 33)
+    results = {}
+    for label, system in (("compiled", ROCKET), ("scipy", ROCKET_SCIPY)):
+        with monkeypatch.context() as m:
+            if label == "compiled":                             # a call would fail
+                m.setattr(scipy.integrate, "solve_ivp", None)
+                m.setattr(periodic, "solve_ivp", None, raising=False)
+            xT, M = monodromy(system, p, x0, T)
+            flow = periodic._flow(system, p, x0, T, param=param)
+            _, xs = sample_orbit(system, p, x0, T, num=32)
+            results[label] = xT, M, flow.dmu, xs, periodic._flow(system, p, x0, T, times=times)
+    (xT, M, dmu_c, xs, fl), (xT_s, M_s, dmu_s, xs_s, fl_s) = results["compiled"], results["scipy"]
+    scale = np.max(np.abs(x0))
+    np.testing.assert_allclose(xT, xT_s, rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(M, M_s, rtol=0, atol=1e-8 * np.max(np.abs(M_s)))
+    np.testing.assert_allclose(dmu_c, dmu_s, rtol=0, atol=1e-7 * np.max(np.abs(dmu_s)))
+    np.testing.assert_allclose(xs, xs_s, rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(fl.saved, fl_s.saved, rtol=0, atol=1e-9 * scale)
+    np.testing.assert_array_equal(fl.saved[-1], fl.xT)
+    assert np.max(np.abs(dmu_c)) > 0
+
+
+def test_rocket_cycles_from_the_hopf_point_obey_liouville(rocket_hopf, fp1,
+                                                         no_scipy_integration):
+    """Cycles continued from the rocket's Hopf point with the compiled integrator: the
+    trivial multiplier is 1 and det M = exp(∫_0^T tr J dt) (Liouville)."""
+    br = continue_cycles_from_hopf(ROCKET, fp1, rocket_hopf, steps=4, step_size=0.3,
+                                   max_step=2.0, parameter_bounds=(0.1, 1.2), state_scale=0.6,
+                                   parameter_scale=0.1)
+    assert len(br) == 4
+    for k in range(len(br)):
+        mult = br.multipliers[k]
+        assert np.min(np.abs(mult - 1.0)) < 1e-6
+        p = fp1.replace(density=float(br.parameter[k]))
+        t, x = br.sample(k, num=4000)
+        flux = np.trapezoid(np.trace(jacobian(x, p), axis1=-2, axis2=-1), t)
+        assert np.prod(mult).real == pytest.approx(math.exp(flux), rel=1e-6)
+        np.testing.assert_allclose(x[-1], x[0], atol=1e-8)
+    assert np.all(br.amplitude[:, 0] > 0)
+
+
+def test_a_failed_compiled_integration_is_a_shooting_error(fp1, monkeypatch, no_scipy_integration):
+    monkeypatch.setattr(periodic, "MAX_STEPS", 100)
+    with pytest.raises(ShootingError, match=r"integration over T = 5 failed: the limit of 100 "
+                                            r"steps reached at t = "):
+        monodromy(ROCKET, fp1.replace(density=0.3), [1.5, 0.0, 0.0, 80.0], 5.0)
+
+
+def test_the_compiled_counterpart_of_a_system_is_checked(fp1):
+    base = dict(rhs=rhs, jacobian=jacobian, with_parameter=lambda p, n, v: p.replace(**{n: v}),
+                state_names=ROCKET.state_names)
+    with pytest.raises(ValueError, match="without System.pack"):
+        System(**base, compiled=rocket_compiled_system(),
+               jacobian_compiled=rocket_jacobian_compiled)
+    with pytest.raises(ValueError, match="compiled.state_names"):
+        System(**{**base, "state_names": ("a", "b", "c", "d")}, compiled=rocket_compiled_system(),
+               jacobian_compiled=rocket_jacobian_compiled, pack=parameter_vector)
+    with pytest.raises(TypeError, match="jacobian_compiled"):
+        System(**base, compiled=rocket_compiled_system(), jacobian_compiled=jacobian,
+               pack=parameter_vector)
+    short = System(**base, compiled=rocket_compiled_system(),
+                   jacobian_compiled=rocket_jacobian_compiled,
+                   pack=lambda p: parameter_vector(p)[:-1])
+    with pytest.raises(ValueError, match=r"System.pack\(p\) has shape"):
+        monodromy(short, fp1, [0.01, 0.0, 0.0, 0.0], 0.3)
+
+
+def test_scipy_integrate_is_imported_only_for_the_fallback():
+    """The compiled path is the rule for the rocket: periodic.py loads SciPy's integrators
+    only inside the fallback, not when it is imported."""
+    tree = ast.parse(Path(periodic.__file__).read_text())
+    top = [node for node in tree.body if isinstance(node, (ast.Import, ast.ImportFrom))]
+    names = [a.name for n in top if isinstance(n, ast.Import) for a in n.names]
+    names += [n.module or "" for n in top if isinstance(n, ast.ImportFrom)]
+    assert not [n for n in names if n.startswith("scipy.integrate")], names

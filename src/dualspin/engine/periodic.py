@@ -3,9 +3,15 @@ r"""Periodic orbits by single shooting, Floquet multipliers, and their continuat
 Flow and monodromy
     ``φ_t(x0)`` and ``M = ∂φ_T/∂x0`` from the state together with the variational
     equations ``Φ' = J(x) Φ``, ``Φ(0) = I`` (``n + n²`` equations), integrated by
-    SciPy's DOP853 at ``rtol = 1e-11``, ``atol = 1e-12``.  The eigenvalues of ``M``
-    are the Floquet multipliers; one of them (eigenvector ``f(x0)``) is 1.  By
-    Liouville's formula ``det M = exp(∫_0^T div f dt)``.
+    DOP853 at ``rtol = 1e-11``, ``atol = 1e-12``: by the compiled integrator
+    (:func:`dualspin.engine.batch.integrate_batch`, on the extended system of
+    :mod:`dualspin.engine.variational`) when the system has a compiled counterpart
+    (:class:`~dualspin.engine.system.System`), by SciPy's ``solve_ivp`` on the NumPy
+    right-hand side and Jacobian otherwise; both are the same method and agree to
+    rounding and the tolerances.  States along the orbit come from the
+    integrator's 7th-order dense output.  The eigenvalues of ``M`` are the Floquet
+    multipliers; one of them (eigenvector ``f(x0)``) is 1.  By Liouville's formula
+    ``det M = exp(∫_0^T div f dt)``.
 
 Shooting
     Newton on ``(x0, T)`` for ``φ_T(x0) − x0 = 0`` with the phase condition
@@ -36,20 +42,25 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
+import numba
 import numpy as np
-from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
+from .batch import STATUS_DIVERGED, STATUS_OK, integrate_batch
 from .checks import (finite_number, finite_state, positive_number, require_finite_rhs,
                      whole_number)
 from .hopf import HopfPoint
 from .system import System
+from .variational import variational_parameters, variational_start, variational_system
 
 __all__ = ["ShootingError", "PeriodicOrbit", "CycleBranch", "CycleFold", "monodromy",
            "floquet_multipliers", "shoot_periodic_orbit", "sample_orbit",
            "continue_cycles_from_hopf", "STOP_REASONS"]
 
 RTOL, ATOL = 1e-11, 1e-12
+#: Step attempts per flow of the compiled integrator before it counts as failed (a flow
+#: over one period takes tens to a few thousand steps).
+MAX_STEPS = 200_000
 
 STOP_REASONS = ("steps", "parameter_bounds", "period", "amplitude", "divergence",
                 "collapsed", "inaccurate", "shooting_failed")
@@ -57,6 +68,8 @@ STOP_REASONS = ("steps", "parameter_bounds", "period", "amplitude", "divergence"
 # Samples per period for the amplitude (extrema refined by a parabola through the
 # three samples around each, which makes the error O(N⁻⁴) of the amplitude).
 _SAMPLES = 512
+# Samples per period at which a continued cycle is checked against the divergence bound.
+_DIVERGENCE_SAMPLES = 64
 
 
 class ShootingError(RuntimeError):
@@ -67,7 +80,7 @@ class _Flow(NamedTuple):
     xT: np.ndarray
     M: np.ndarray | None
     dmu: np.ndarray | None
-    sol: Any
+    saved: np.ndarray | None     # (k, n) states at the requested times
 
 
 def _check_state(system: System, x, what: str) -> np.ndarray:
@@ -78,9 +91,78 @@ def _check_period(T) -> float:
     return positive_number(T, "T", unit=" (time units of the system)")
 
 
+def _grid(T: float, num: int) -> np.ndarray:
+    """``num + 1`` equally spaced times over one period ``[0, T]``."""
+    return np.linspace(0.0, T, num + 1)
+
+
 def _flow(system: System, p: Any, x0: np.ndarray, T: float, *, variational: bool = True,
-          param: tuple[Any, Any, float] | None = None, dense: bool = False) -> _Flow:
-    """Integrate ``x`` (and ``Φ``, and ``∂x/∂μ`` if ``param = (p₊, p₋, h)``) over ``[0, T]``."""
+          param: tuple[Any, Any, float] | None = None, times=None) -> _Flow:
+    """Integrate ``x`` (and ``Φ``, and ``∂x/∂μ`` if ``param = (p₊, p₋, h)``) over ``[0, T]``.
+
+    ``times`` (in ``[0, T]``) are where the states are saved, from the dense output.
+    Raises :class:`ShootingError` when the integration fails or ends non-finite.
+    """
+    if system.compiled is not None:
+        return _compiled_flow(system, p, x0, T, variational, param, times)
+    return _scipy_flow(system, p, x0, T, variational, param, times)
+
+
+def _packed(system: System, p: Any, what: str) -> np.ndarray:
+    """``system.pack(p)`` as a (m,) float vector, checked against the compiled system."""
+    m = system.compiled.n_parameters
+    v = np.asarray(system.pack(p), dtype=float)
+    if v.shape != (m,):
+        raise ValueError(f"System.pack({what}) has shape {v.shape}: must be ({m},), one entry "
+                         f"per parameter of the compiled system")
+    return v
+
+
+def _compiled_flow(system, p, x0, T, variational, param, times) -> _Flow:
+    """:func:`_flow` on the compiled extended system ``z = (x, vec Φ, y)``.
+
+    Always the full extended system (``y`` off unless ``param``): one compiled
+    driver serves every use.  A single trajectory runs on one thread, which spares
+    the launch of the thread pool.
+    """
+    n = system.dimension
+    ext = variational_system(system.compiled, system.jacobian_compiled)
+    pv = _packed(system, p, "p")
+    if param is None:
+        P = variational_parameters(pv)
+    else:
+        p_plus, p_minus, h = param
+        P = variational_parameters(pv, _packed(system, p_plus, "p_plus"),
+                                   _packed(system, p_minus, "p_minus"), h)
+    save = () if times is None else times
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        sol = integrate_batch(ext, P, variational_start(x0), T, save_times=save, rtol=RTOL,
+                              atol=ATOL, max_steps=MAX_STEPS)
+    finally:
+        numba.set_num_threads(threads)
+    zT = sol.final_state[0]
+    status = int(sol.status[0])
+    if status != STATUS_OK or not np.all(np.isfinite(zT)):
+        if status == STATUS_DIVERGED or status == STATUS_OK:
+            why = "the state or its derivatives became non-finite"
+        elif int(sol.n_steps[0] + sol.n_rejected[0]) >= MAX_STEPS:
+            why = f"the limit of {MAX_STEPS} steps reached"
+        else:
+            why = "the step size fell below the spacing of the times"
+        raise ShootingError(f"integration over T = {T:.6g} failed: {why} at "
+                            f"t = {float(sol.final_time[0]):.6g}")
+    M = zT[n:n + n * n].reshape(n, n).copy() if variational else None
+    dmu = zT[n + n * n:].copy() if (variational and param is not None) else None
+    saved = sol.saved[0, :, :n] if times is not None else None
+    return _Flow(zT[:n].copy(), M, dmu, saved)
+
+
+def _scipy_flow(system, p, x0, T, variational, param, times) -> _Flow:
+    """:func:`_flow` by SciPy's DOP853 on the NumPy right-hand side and Jacobian."""
+    from scipy.integrate import solve_ivp
+
     n = system.dimension
     if param is not None:
         p_plus, p_minus, h = param
@@ -104,13 +186,14 @@ def _flow(system: System, p: Any, x0: np.ndarray, T: float, *, variational: bool
             y0.append(np.zeros(n))
     with np.errstate(all="ignore"):
         sol = solve_ivp(fun, (0.0, T), np.concatenate(y0), method="DOP853", rtol=RTOL, atol=ATOL,
-                        dense_output=dense)
+                        dense_output=times is not None)
     yT = sol.y[:, -1]
     if not sol.success or not np.all(np.isfinite(yT)):
         raise ShootingError(f"integration over T = {T:.6g} failed: {sol.message}")
     M = yT[n:n + n * n].reshape(n, n) if variational else None
     dmu = yT[n + n * n:] if (variational and param is not None) else None
-    return _Flow(yT[:n], M, dmu, sol if dense else None)
+    saved = sol.sol(np.asarray(times, float))[:n].T if times is not None else None
+    return _Flow(yT[:n], M, dmu, saved)
 
 
 def monodromy(system: System, p: Any, x0, T: float) -> tuple[np.ndarray, np.ndarray]:
@@ -156,11 +239,6 @@ def floquet_multipliers(M, flow_direction=None) -> np.ndarray:
     return _floquet(M, f0)[0]
 
 
-def _sample(sol, T: float, n: int, num: int) -> tuple[np.ndarray, np.ndarray]:
-    t = np.linspace(0.0, T, num + 1)
-    return t, sol.sol(t)[:n].T
-
-
 def _amplitude(x: np.ndarray) -> np.ndarray:
     """Half peak-to-peak amplitude of each column of periodic samples (last row = first)."""
     y = x[:-1]
@@ -184,8 +262,8 @@ def sample_orbit(system: System, p: Any, x0, T: float,
     num = whole_number(num, "num", 2)
     T = _check_period(T)
     require_finite_rhs(system, p, x0, "x0")
-    fl = _flow(system, p, x0, T, variational=False, dense=True)
-    return _sample(fl.sol, T, system.dimension, num)
+    t = _grid(T, num)
+    return t, _flow(system, p, x0, T, variational=False, times=t).saved
 
 
 @dataclass(frozen=True)
@@ -234,12 +312,12 @@ class PeriodicOrbit:
         return np.delete(self.multipliers, self.trivial_index)
 
 
-def _orbit(system: System, p: Any, x0: np.ndarray, T: float, M: np.ndarray, sol, xT: np.ndarray,
-           parameter: float) -> PeriodicOrbit:
-    n = system.dimension
+def _orbit(system: System, p: Any, x0: np.ndarray, T: float, M: np.ndarray, xs: np.ndarray,
+           xT: np.ndarray, parameter: float) -> PeriodicOrbit:
+    """The orbit through ``x0`` of period ``T``; ``xs`` its ``_SAMPLES + 1`` states over one
+    period (last = first), for the amplitude."""
     mult, k = _floquet(M, system.rhs(x0, p))
     nontrivial = np.delete(mult, k)
-    _, xs = _sample(sol, T, n, _SAMPLES)
     return PeriodicOrbit(parameter=float(parameter), x0=np.array(x0, float), period=float(T),
                          multipliers=mult, trivial_index=k,
                          stable=bool(np.all(np.abs(nontrivial) < 1.0)),
@@ -289,8 +367,8 @@ def shoot_periodic_orbit(system: System, p: Any, x_guess, T_guess: float, *, tol
         if not (np.all(np.isfinite(x)) and np.isfinite(T) and T > 0):
             raise ShootingError(f"Newton iterate left the admissible set (T = {T:.6g})")
         if np.max(np.abs(d)) <= tol * max(1.0, float(np.max(np.abs(x))), T):
-            fl = _flow(system, p, x, T, dense=True)
-            orbit = _orbit(system, p, x, T, fl.M, fl.sol, fl.xT, parameter)
+            fl = _flow(system, p, x, T, times=_grid(T, _SAMPLES))
+            orbit = _orbit(system, p, x, T, fl.M, fl.saved, fl.xT, parameter)
             if np.max(orbit.amplitude) <= 1e3 * tol * max(1.0, float(np.max(np.abs(x)))):
                 raise ShootingError("shooting converged to an equilibrium, not a cycle: start "
                                     "from a guess with a larger amplitude")
@@ -475,8 +553,10 @@ def continue_cycles_from_hopf(system: System, p: Any, hopf: HopfPoint, *, steps:
             raise _CorrectorFailure(f"non-admissible iterate (T = {T:.6g})")
         pm = params_at(mu)
         try:
+            # Saved: the amplitude grid and the divergence grid over this iterate's period
+            # (the last iterate of a corrector describes the orbit it converged to).
             fl = _flow(system, pm, x, T, param=(params_at(mu + dmu), params_at(mu - dmu), dmu),
-                       dense=True)
+                       times=np.concatenate([_grid(T, _SAMPLES), _grid(T, _DIVERGENCE_SAMPLES)]))
         except (ShootingError, ValueError) as exc:
             raise _CorrectorFailure(str(exc)) from exc
         R = np.concatenate([fl.xT - x, [f_ref @ (x - x_ref)]])
@@ -513,9 +593,9 @@ def continue_cycles_from_hopf(system: System, p: Any, hopf: HopfPoint, *, steps:
         return u[:n], f / np.linalg.norm(f)
 
     def describe(v, fl, pm):
-        # M and the dense solution belong to the last Newton iterate, within tol of v.
+        # M and the saved states belong to the last Newton iterate, within tol of v.
         u = v * scale
-        return _orbit(system, pm, u[:n], u[i_T], fl.M, fl.sol, fl.xT, u[i_mu])
+        return _orbit(system, pm, u[:n], u[i_T], fl.M, fl.saved[:_SAMPLES + 1], fl.xT, u[i_mu])
 
     # --- first cycle: fixed projection on Re q, parameter predicted by the normal form.
     rho = amp0 / 2.0
@@ -637,7 +717,7 @@ def continue_cycles_from_hopf(system: System, p: Any, hopf: HopfPoint, *, steps:
                        f"{name} = {mu_new:.8g}")
             break
         if system.divergence is not None:
-            _, xs = _sample(fl.sol, orb.period, n, 64)
+            xs = fl.saved[_SAMPLES + 1:]
             if max(system.divergence(xi) for xi in xs) > 0:
                 reason = "divergence"
                 message = f"the cycle crosses the divergence bound at {name} = {mu_new:.8g}"

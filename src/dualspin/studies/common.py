@@ -45,7 +45,8 @@ from ..engine.equilibria import (ContinuationError, EquilibriumBranch, NewtonErr
                                  continue_equilibrium, newton_equilibrium)
 from ..engine.stability import sorted_eigenvalues
 from ..model import STATE_NAMES, RocketParameters, jacobian, rhs, total_angle_of_attack
-from ..model.compiled import PARAMETER_NAMES, rocket_divergence_compiled, rocket_rhs_compiled
+from ..model.compiled import (PARAMETER_NAMES, parameter_vector, rocket_divergence_compiled,
+                              rocket_jacobian_compiled, rocket_rhs_compiled)
 from . import outcomes
 from .outcomes import NOT_INTEGRATED, attrs
 
@@ -62,7 +63,12 @@ TIME_UNITS = "s since 2000-01-01 00:00:00"
 
 
 def rocket_system(divergence_bound_rad: float = math.pi / 2) -> System:
-    """The angular-motion ODE as an engine system; diverges past the given total angle."""
+    """The angular-motion ODE as an engine system; diverges past the given total angle.
+
+    It carries its compiled counterpart (:func:`rocket_compiled_system`, the compiled
+    Jacobian and :func:`~dualspin.model.compiled.parameter_vector`), with which the
+    periodic-orbit analysis integrates the variational equations compiled.
+    """
 
     def with_parameter(p: RocketParameters, name: str, value: float) -> RocketParameters:
         return p.replace(**{name: value})
@@ -70,8 +76,13 @@ def rocket_system(divergence_bound_rad: float = math.pi / 2) -> System:
     def divergence(x):
         return float(total_angle_of_attack(x[0], x[1])) - divergence_bound_rad
 
+    def pack(p: RocketParameters) -> np.ndarray:
+        return parameter_vector(p, divergence_bound_rad)
+
     return System(rhs=rhs, jacobian=jacobian, with_parameter=with_parameter,
-                  state_names=STATE_NAMES, divergence=divergence)
+                  state_names=STATE_NAMES, divergence=divergence,
+                  compiled=rocket_compiled_system(), jacobian_compiled=rocket_jacobian_compiled,
+                  pack=pack)
 
 
 def rocket_compiled_system() -> CompiledSystem:
