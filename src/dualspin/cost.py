@@ -68,8 +68,11 @@ TRAJECTORY_SECOND_COST = 1.0e-4
 SAMPLE_COST = 2.0e-7
 #: Wall time per equilibrium solved by Newton (a point of a continuation) [s].
 NEWTON_POINT_COST = 1.0e-3
-#: Wall time per step of the periodic-orbit continuation (shooting) [s].
-CYCLE_STEP_COST = 2.0
+#: Wall time per step of the periodic-orbit continuation (shooting) [s]: a few Newton
+#: iterates, each one compiled integration of the variational equations over a period
+#: (about 0.04 s a step measured for the rocket's cycles; the bound allows for longer
+#: periods and more iterates).
+CYCLE_STEP_COST = 0.2
 #: Class changes a projection sequence is assumed to refine (the paper's sweeps have
 #: one or two: settled to oscillating, bounded to divergent).
 SEQUENCE_CLASS_CHANGES = 4
