@@ -25,8 +25,6 @@ import math
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from .units import unit_label
 
 __all__ = ["ENGINE_LOGGER", "configure_logging", "is_notice", "ProgressBar", "result_summary",
@@ -232,6 +230,8 @@ def _claim_text(ds, i: int) -> str:
 
 def _status_text(ds) -> str | None:
     """``N <dim>s: k meaning, ...`` of the first variable with CF flags, if any."""
+    import numpy as np      # here: the command line imports this module before it knows its job
+
     for var in ds.data_vars.values():
         meanings = str(var.attrs.get("flag_meanings", "")).split()
         values = np.asarray(var.attrs.get("flag_values", []))

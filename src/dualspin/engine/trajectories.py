@@ -12,7 +12,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from .checks import finite_state, positive_number, require_finite_rhs
 from .system import System
@@ -42,6 +41,9 @@ def integrate(system: System, p: Any, x0, t_end: float, dt: float, *, rtol: floa
     a non-finite parameter of ``p``, a right-hand side not finite at ``x0``) raises
     :class:`ValueError`; a divergence of the motion is a result, not an error.
     """
+    # SciPy's integrators cost tenths of a second to import: only a caller pays for them.
+    from scipy.integrate import solve_ivp
+
     t_end = positive_number(t_end, "t_end", unit=" [s]")
     try:
         dt = float(dt)

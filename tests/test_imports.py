@@ -1,0 +1,77 @@
+"""What a process imports: each job of the workflow pays for its own imports only.
+
+Every check runs in a fresh interpreter, which is the only place where what an import
+brings in can be seen.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+from conftest import ROOT
+
+#: Packages that cost tenths of a second each to import.
+HEAVY = ("numpy", "numba", "scipy", "xarray", "pandas", "matplotlib")
+
+
+def _fresh(code: str) -> dict:
+    """Run ``code`` in a new interpreter; it ends with ``result = ...`` (JSON-able).
+
+    Returns that result and, under ``"heavy"``, the heavy packages then imported.
+    """
+    script = (f"import json, sys\n{code}\n"
+              f"heavy = sorted({{m.split('.')[0] for m in sys.modules}} & set({HEAVY!r}))\n"
+              "print(json.dumps({'result': result, 'heavy': heavy}))\n")
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=120, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def test_the_engine_imports_what_is_used_and_keeps_its_names():
+    out = _fresh("import dualspin.engine as engine\n"
+                 "before = sorted({m.split('.')[0] for m in sys.modules} & {'numpy', 'numba', "
+                 "'scipy'})\n"
+                 "from dualspin.engine import classify_equilibrium, System\n"
+                 "loaded = sorted(m for m in sys.modules if m.startswith('dualspin.engine.'))\n"
+                 "names = [n for n in engine.__all__ if not hasattr(engine, n)]\n"
+                 "result = [before, loaded, names]")
+    before, loaded, missing = out["result"]
+    assert before == []
+    assert loaded == ["dualspin.engine.stability", "dualspin.engine.system"]
+    assert missing == []                       # every public name still resolves
+
+
+def test_one_study_imports_its_own_module_only():
+    out = _fresh("from dualspin.studies import STUDY_FUNCTIONS\n"
+                 "names = list(STUDY_FUNCTIONS)\n"
+                 "function = STUDY_FUNCTIONS['eigenvalues']\n"
+                 "studies = sorted(m for m in sys.modules if m.startswith('dualspin.studies.'))\n"
+                 "result = [names, function.__name__, studies, 'matplotlib' in sys.modules]")
+    names, function, studies, matplotlib = out["result"]
+    assert names == ["phase_trajectories", "equilibrium_branch", "eigenvalues", "calibration",
+                     "projection_sequence", "threshold", "hopf", "critical_trajectory"]
+    assert function == "equilibrium_eigenvalues"
+    assert studies == ["dualspin.studies.common", "dualspin.studies.eigenvalues",
+                       "dualspin.studies.outcomes"]
+    assert not matplotlib
+
+
+def test_where_a_study_or_figure_lives_is_known_without_importing_it():
+    out = _fresh("from dualspin.figures import FIGURES\n"
+                 "from dualspin.studies import STUDY_FUNCTIONS\n"
+                 "result = [FIGURES.module('fig6'), STUDY_FUNCTIONS.module('hopf'), list(FIGURES)]")
+    fig6, hopf, figures = out["result"]
+    assert (fig6, hopf) == ("dualspin.figures.sequences", "dualspin.studies.hopf")
+    assert figures[:3] == ["fig3", "fig4", "table3"] and len(figures) == 11
+    assert out["heavy"] == []
+
+
+def test_files_and_errors_cost_no_xarray():
+    out = _fresh("from dualspin.io import InputError, atomic_path, code_version\n"
+                 "from dualspin.engine import trajectories\n"
+                 "result = code_version('dualspin.units')")
+    assert len(out["result"]) == 16
+    assert "xarray" not in out["heavy"] and "scipy" not in out["heavy"]
