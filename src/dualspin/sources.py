@@ -83,58 +83,81 @@ def _resolve(module: str, is_package: bool, level: int, target: str | None) -> s
     return ".".join(base + ([target] if target else []))
 
 
-# Parsed modules by the SHA-256 of their bytes: a file's stamp (mtime, size) may stay
-# the same across an edit (an edit of the same length within the clock's resolution, a
-# copy or an archive that restores stamps).
-_PARSED: dict[bytes, tuple[ast.Module, str]] = {}
+# What is read from a module, by the SHA-256 of its bytes: a file's stamp (mtime, size)
+# may stay the same across an edit (an edit of the same length within the clock's
+# resolution, a copy or an archive that restores stamps).
+_PARSED: dict[bytes, "_Parsed"] = {}
 
 
-def _tree(path: Path) -> tuple[ast.Module, str]:
-    """Syntax tree of ``path`` and its canonical text (see :func:`_canonical`)."""
+class _Parsed:
+    """What a module's text says, read once per content: its syntax tree without
+    docstrings; its canonical text, ``ast.dump`` of that tree, which comments,
+    docstrings and formatting do not change; and its import statements
+    ``(level, module, names)`` (``module`` None and ``level`` 0 for ``import a, b``)."""
+
+    __slots__ = ("tree", "canonical", "statements")
+
+    def __init__(self, data: bytes, path: Path):
+        self.tree = ast.parse(data.decode("utf-8"), filename=str(path))
+        self.statements: list[tuple[int, str | None, tuple[str, ...]]] = []
+        for node in ast.walk(self.tree):
+            if isinstance(node, ast.Import):
+                self.statements.append((0, None, tuple(alias.name for alias in node.names)))
+            elif isinstance(node, ast.ImportFrom):
+                self.statements.append((node.level, node.module,
+                                        tuple(alias.name for alias in node.names)))
+            else:
+                _strip_docstring(node)
+        self.canonical = ast.dump(self.tree, annotate_fields=False)
+
+
+def _parsed(path: Path) -> _Parsed:
     data = path.read_bytes()
     key = hashlib.sha256(data).digest()
     if key not in _PARSED:
-        tree = ast.parse(data.decode("utf-8"), filename=str(path))
-        _PARSED[key] = (tree, _canonical(tree))
+        _PARSED[key] = _Parsed(data, path)
     return _PARSED[key]
 
 
-def _canonical(tree: ast.Module) -> str:
-    """``ast.dump`` of ``tree`` without docstrings (modules, classes, functions)."""
-    tree = ast.parse(ast.unparse(tree))    # a private copy to strip
-    for node in ast.walk(tree):
-        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
-            body = node.body
-            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant) \
-                    and isinstance(body[0].value.value, str):
-                node.body = body[1:] or [ast.Pass()]
-    return ast.dump(tree, annotate_fields=False)
+def _tree(path: Path) -> tuple[ast.Module, str]:
+    """Syntax tree of ``path`` (docstrings removed) and its canonical text (:class:`_Parsed`)."""
+    parsed = _parsed(path)
+    return parsed.tree, parsed.canonical
 
 
-def _imports(module: str, path: Path, root: Path) -> list[str]:
-    """Modules of the same top-level package that ``module`` imports."""
+def _strip_docstring(node: ast.AST) -> None:
+    """Remove the docstring of a module, class or function node, in place."""
+    if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
+        body = node.body
+        if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant) \
+                and isinstance(body[0].value.value, str):
+            node.body = body[1:] or [ast.Pass()]
+
+
+def _imports(module: str, path: Path, root: Path, find=module_file) -> list[str]:
+    """Modules of the same top-level package that ``module`` imports (``find`` is
+    :func:`module_file` or a memo of it)."""
     top = module.split(".")[0]
-    tree, _ = _tree(path)
     found: list[str] = []
 
     def add(name: str) -> None:
-        if name.split(".")[0] == top and module_file(name, root) is not None:
+        if name.split(".")[0] == top and find(name, root) is not None:
             found.append(name)
 
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            for alias in node.names:
-                add(alias.name)
-        elif isinstance(node, ast.ImportFrom):
-            base = _resolve(module, _is_package(path), node.level, node.module)
-            if base.split(".")[0] != top:   # another top-level package
-                continue
-            for alias in node.names:
-                sub = f"{base}.{alias.name}"
-                if alias.name != "*" and module_file(sub, root) is not None:
-                    add(sub)                # a submodule: ``base`` runs only as its parent
-                else:
-                    add(base)               # a name of ``base`` itself, or all of them
+    for level, target, names in _parsed(path).statements:
+        if target is None and level == 0:       # import a, b.c
+            for name in names:
+                add(name)
+            continue
+        base = _resolve(module, _is_package(path), level, target)
+        if base.split(".")[0] != top:           # another top-level package
+            continue
+        for name in names:
+            sub = f"{base}.{name}"
+            if name != "*" and find(sub, root) is not None:
+                add(sub)                        # a submodule: ``base`` runs only as its parent
+            else:
+                add(base)                       # a name of ``base`` itself, or all of them
     return found
 
 
@@ -163,17 +186,24 @@ def source_closure(*modules: str, root: Path | None = None) -> dict[str, Path]:
     if len(tops) != 1:
         raise ValueError(f"modules {modules!r}: must all belong to one top-level package")
     root = Path(root) if root is not None else package_root(tops.pop())
+    found: dict[str, Path | None] = {}      # module_file, looked up once per call
+
+    def find(name: str, root: Path) -> Path | None:
+        if name not in found:
+            found[name] = module_file(name, root)
+        return found[name]
+
     out: dict[str, Path] = {}
     todo = list(modules)
     while todo:
         name = todo.pop()
         if name in out:
             continue
-        path = module_file(name, root)
+        path = find(name, root)
         if path is None:
             raise ValueError(f"module {name!r}: no source file under {root}")
         out[name] = path
-        todo.extend(_imports(name, path, root))
+        todo.extend(_imports(name, path, root, find))
     return dict(sorted(out.items()))
 
 
