@@ -10,6 +10,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from conftest import ROOT
 
 #: Packages that cost tenths of a second each to import.
@@ -75,3 +77,39 @@ def test_files_and_errors_cost_no_xarray():
                  "result = code_version('dualspin.units')")
     assert len(out["result"]) == 16
     assert "xarray" not in out["heavy"] and "scipy" not in out["heavy"]
+
+
+def test_the_cost_estimate_reads_the_studies_settings_without_importing_them():
+    names = ("POINTS_PER_ROUND", "MAX_POINTS", "BISECTION_POINTS", "LADDER_FACTOR",
+             "CRITICAL_POINTS", "THRESHOLD_TOLERANCE", "LONG_DT", "PORTRAIT_DT", "MAX_CROSSINGS")
+    out = _fresh(f"from dualspin import cost\nresult = [getattr(cost, n) for n in {names!r}]")
+    assert not {"numba", "scipy", "xarray"} & set(out["heavy"])
+    # The values are the engine's defaults and the studies' own constants.
+    import inspect
+
+    from dualspin.engine.sequences import projection_sequence
+    from dualspin.engine.thresholds import converged_critical_values, critical_values
+    from dualspin.model.compiled import PARAMETER_NAMES
+    from dualspin.studies import critical, hopf, sequence
+
+    def default(function, name):
+        return inspect.signature(function).parameters[name].default
+
+    assert out["result"] == [default(projection_sequence, "points_per_round"),
+                             default(projection_sequence, "max_points"),
+                             default(converged_critical_values, "points"),
+                             default(converged_critical_values, "factor"),
+                             default(critical_values, "points"), critical.THRESHOLD_TOLERANCE,
+                             hopf.LONG_DT, hopf.PORTRAIT_DT, sequence.MAX_CROSSINGS]
+    from dualspin import cost
+
+    assert cost._M == len(PARAMETER_NAMES)
+
+
+def test_a_literal_the_estimate_cannot_read_is_named(tmp_path):
+    from dualspin import cost
+
+    with pytest.raises(ValueError, match=r"no literal constant 'NOT_THERE' \(dualspin.cost"):
+        cost._literal("dualspin.studies.sequence", "NOT_THERE")
+    with pytest.raises(ValueError, match=r"no literal argument 'nope' of projection_sequence\(\)"):
+        cost._literal("dualspin.engine.sequences", "nope", "projection_sequence")

@@ -39,21 +39,16 @@ changes, each through every refinement round from ``sweep.step`` down to
 
 from __future__ import annotations
 
-import inspect
+import ast
 import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from . import config as cfg
-from .engine.sequences import projection_sequence
-from .engine.thresholds import converged_critical_values, critical_values
-from .model import STATE_NAMES
-from .model.compiled import PARAMETER_NAMES
+from .model import FIELD_SPECS, STATE_NAMES
+from .sources import module_file
 from .strict_yaml import read_yaml
-from .studies.critical import THRESHOLD_TOLERANCE
-from .studies.hopf import LONG_DT, PORTRAIT_DT
-from .studies.sequence import MAX_CROSSINGS
 
 __all__ = ["CaseCost", "ConfigCost", "Budget", "estimate", "budget", "budget_errors",
            "summary", "TRAJECTORY_SECOND_COST", "SAMPLE_COST", "NEWTON_POINT_COST",
@@ -86,22 +81,60 @@ BUDGET_UNITS = cfg.BUDGET_UNITS
 
 _F8 = 8
 _N = len(STATE_NAMES)
-_M = len(PARAMETER_NAMES)
+#: Entries of a compiled parameter vector: the model's fields, then ``lift_wind_axial``
+#: and ``divergence_bound`` (``dualspin.model.compiled.PARAMETER_NAMES``).
+_M = len(FIELD_SPECS) + 2
 _GIB = 2.0 ** 30
 
 
-def _default(function, name: str):
-    """Default of a keyword argument of an engine function: the value the studies use."""
-    return inspect.signature(function).parameters[name].default
+def _literal(module: str, name: str, function: str | None = None):
+    """A number of the package's code, read from its source without importing it: the
+    module-level constant ``name`` of ``module`` or, with ``function``, the default of
+    that function's argument ``name`` (the value the studies use).
+
+    Validating a configuration, which the workflow does before any job starts, thus
+    costs no import of the engine and the studies (Numba, SciPy, xarray).
+    """
+    path = module_file(module)
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    for node in tree.body:
+        if function is None and isinstance(node, ast.Assign):
+            for target in node.targets:
+                if isinstance(target, ast.Name):                    # NAME = value
+                    pairs = [(target, node.value)]
+                elif isinstance(target, ast.Tuple) and isinstance(node.value, ast.Tuple):
+                    pairs = list(zip(target.elts, node.value.elts))  # A, B = a, b
+                else:
+                    pairs = []
+                for key, value in pairs:
+                    if isinstance(key, ast.Name) and key.id == name:
+                        return ast.literal_eval(value)
+        elif function is not None and isinstance(node, ast.FunctionDef) and node.name == function:
+            args = node.args
+            positional = args.posonlyargs + args.args
+            defaults = dict(zip([a.arg for a in positional[len(positional) - len(args.defaults):]],
+                                args.defaults))
+            defaults.update((a.arg, d) for a, d in zip(args.kwonlyargs, args.kw_defaults)
+                            if d is not None)
+            if name in defaults:
+                return ast.literal_eval(defaults[name])
+    where = f"argument {name!r} of {function}()" if function else f"constant {name!r}"
+    raise ValueError(f"{path}: no literal {where} (dualspin.cost reads it from the source)")
 
 
 #: Values inserted per bracket and round, and the cap on values, of a sequence.
-POINTS_PER_ROUND = _default(projection_sequence, "points_per_round")
-MAX_POINTS = _default(projection_sequence, "max_points")
+POINTS_PER_ROUND = _literal("dualspin.engine.sequences", "points_per_round", "projection_sequence")
+MAX_POINTS = _literal("dualspin.engine.sequences", "max_points", "projection_sequence")
 #: Interior points per bisection round and the end-time factor of the threshold ladder.
-BISECTION_POINTS = _default(converged_critical_values, "points")
-LADDER_FACTOR = _default(converged_critical_values, "factor")
-CRITICAL_POINTS = _default(critical_values, "points")
+BISECTION_POINTS = _literal("dualspin.engine.thresholds", "points", "converged_critical_values")
+LADDER_FACTOR = _literal("dualspin.engine.thresholds", "factor", "converged_critical_values")
+CRITICAL_POINTS = _literal("dualspin.engine.thresholds", "points", "critical_values")
+#: The studies' own settings: the threshold tolerance of the critical trajectory (a
+#: fraction of m_z2), the sample steps of the Hopf study [s], the crossings a sequence keeps.
+THRESHOLD_TOLERANCE = _literal("dualspin.studies.critical", "THRESHOLD_TOLERANCE")
+LONG_DT = _literal("dualspin.studies.hopf", "LONG_DT")
+PORTRAIT_DT = _literal("dualspin.studies.hopf", "PORTRAIT_DT")
+MAX_CROSSINGS = _literal("dualspin.studies.sequence", "MAX_CROSSINGS")
 
 
 @dataclass(frozen=True)
