@@ -164,7 +164,7 @@ def test_help_lists_every_study_and_figure_with_its_purpose(capsys):
 
 
 @pytest.mark.parametrize("command", ["run", "reproduction", "check-reproduction", "figure",
-                                     "report", "validate-config"])
+                                     "report", "validate-config", "kernels"])
 def test_every_subcommand_help_documents_the_exit_statuses(capsys, command):
     out = _help(capsys, command)
     assert "exit status:" in out
@@ -176,6 +176,39 @@ def test_run_help_explains_the_log_and_the_progress_bar(capsys):
     out = _help(capsys, "run")
     for option in ("--log FILE", "--progress", "--no-progress"):
         assert option in out, option
+
+
+def test_kernels_readies_one_driver_and_writes_its_stamp(tmp_path, capsys):
+    from dualspin.io import code_version
+    from dualspin.studies.kernels import KERNELS
+
+    stamp = tmp_path / "kernels" / "rocket.txt"
+    assert main(["kernels", "rocket", "--out", str(stamp), "--log", str(tmp_path / "k.log")]) == 0
+    out = capsys.readouterr().out.strip()
+    assert out.startswith(f"kernels/rocket: {stamp}, ") and out.endswith(" s"), out
+    assert any(how in out for how in ("compiled (", "loaded from the cache (", "ready")), out
+    lines = dict(line.split(": ", 1) for line in stamp.read_text().splitlines())
+    assert lines["kernel"] == "rocket"
+    assert lines["code"] == code_version(*KERNELS["rocket"].code_modules())
+    assert lines["driver"] == KERNELS["rocket"].describe()
+
+
+def test_an_unknown_kernel_is_a_one_line_error_and_writes_nothing(tmp_path, capsys):
+    stamp = tmp_path / "nope.txt"
+    code, err = cli(["kernels", "nope", "--out", str(stamp)], capsys)
+    assert code == 2
+    assert_one_paragraph(err, "dualspin kernels nope: error: kernel 'nope': must be one of "
+                              "rocket, rocket_section_delta1")
+    assert not stamp.exists()
+
+
+def test_kernels_help_lists_every_driver(capsys):
+    from dualspin.studies.kernels import KERNELS
+
+    drivers = _listing(_help(capsys, "kernels"), "integration kernels")
+    assert list(drivers) == list(KERNELS)
+    for name, purpose in drivers.items():
+        assert KERNELS[name].describe().startswith(purpose.removesuffix("…")), (name, purpose)
 
 
 def test_check_reproduction_fails_on_a_deviating_claim(tmp_path, capsys):

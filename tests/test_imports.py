@@ -32,6 +32,14 @@ def _fresh(code: str) -> dict:
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
+def test_the_command_line_is_parsed_without_scientific_imports():
+    out = _fresh("from dualspin.cli import build_parser\n"
+                 "args = build_parser().parse_args(['run', 'eigenvalues', 'fp1_calm', '--slice', "
+                 "'s.json', '--out', 'o.nc'])\n"
+                 "result = args.study")
+    assert out == {"result": "eigenvalues", "heavy": []}
+
+
 def test_the_engine_imports_what_is_used_and_keeps_its_names():
     out = _fresh("import dualspin.engine as engine\n"
                  "before = sorted({m.split('.')[0] for m in sys.modules} & {'numpy', 'numba', "
@@ -113,3 +121,10 @@ def test_a_literal_the_estimate_cannot_read_is_named(tmp_path):
         cost._literal("dualspin.studies.sequence", "NOT_THERE")
     with pytest.raises(ValueError, match=r"no literal argument 'nope' of projection_sequence\(\)"):
         cost._literal("dualspin.engine.sequences", "nope", "projection_sequence")
+
+
+def test_the_workflow_reads_the_driver_registry_without_numpy():
+    out = _fresh("from dualspin.studies.kernels import KERNELS, kernels_for\n"
+                 "result = [kernels_for('hopf', {}), [k.code_modules() for k in KERNELS.values()]]")
+    assert out["result"][0] == ["rocket", "rocket_variational"]
+    assert out["heavy"] == []

@@ -23,7 +23,9 @@ import pytest
 import yaml
 
 from dualspin import config as cfg
+from dualspin import cost
 from dualspin.io import read_dataset
+from dualspin.studies.kernels import kernels_for
 from workflow_run import ROOT, TINY
 from workflow_run import run_snakemake as _snakemake
 
@@ -38,6 +40,13 @@ EIGENVALUE_RERUN = {"run_study": 1, "reproduction_table": 1, "table3_comparison"
                     "html_report": 1, "all": 1}
 
 pytestmark = pytest.mark.workflow
+
+
+def _drivers(config_path: Path) -> set[str]:
+    """The integration drivers the cases of a configuration integrate with."""
+    config = cfg.load_config(config_path)
+    return {name for study, block in config["studies"].items()
+            for spec in block["cases"].values() for name in kernels_for(study, spec)}
 
 
 def _job_counts(out: str) -> dict[str, int]:
@@ -180,6 +189,58 @@ def test_a_deleted_result_is_rebuilt_from_its_slice(tiny_run, tiny, package, tmp
     assert _job_counts(out) == EIGENVALUE_RERUN, out
     runs = [c for c in _shell_commands(out) if "dualspin run" in c]
     assert len(runs) == 1 and "--slice results/slices/eigenvalues/fp2_wy40.json" in runs[0], runs
+
+
+def test_each_driver_is_compiled_by_its_own_job_and_no_study_job_compiles(tiny_run, tiny):
+    stamps = sorted((tiny_run / "results" / "kernels").glob("*.txt"))
+    assert {p.name.split(".")[0] for p in stamps} == _drivers(tiny) != set()
+    for stamp in stamps:
+        log = tiny_run / "results" / "logs" / "kernels" / stamp.with_suffix(".log").name
+        assert re.search(r"(compiled|loaded) integration kernels for ", log.read_text()), stamp
+    for study, case in TINY_JOBS:
+        log = (tiny_run / "results" / "logs" / study / f"{case}.log").read_text()
+        assert "compiling integration kernels" not in log, (study, case, log)
+        assert "compiled integration kernels" not in log, (study, case, log)
+
+
+def test_an_edit_to_the_compiled_model_readies_its_drivers_again_first(tiny_run, tiny, package,
+                                                                        tmp_path):
+    run = _copy_run(tiny_run, tmp_path)
+    edited = Path(shutil.copytree(package, tmp_path / "package"))
+    compiled = edited / "dualspin" / "model" / "compiled.py"
+    compiled.write_text(compiled.read_text() + "\n_UNUSED_SLOT = -1\n")
+    proc = _snakemake(run, tiny, "-n", "--quiet", "rules", package=edited)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out
+    counts = _job_counts(out)
+    assert counts["compile_kernels"] == len(_drivers(tiny)), out
+    assert counts["run_study"] == len(TINY_JOBS), out   # every study's code includes the model
+
+
+def test_drivers_start_first_then_the_studies_longest_first(tmp_path, tiny, package):
+    proc = _snakemake(tmp_path, tiny, "-n", package=package)
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    priority = {}
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", proc.stdout):
+        rule = re.match(r"(?:local)?rule (\w+):", block)
+        if rule is None:
+            continue
+        wildcards = re.search(r"^\s+wildcards: (.*)$", block, re.M)
+        level = re.search(r"^\s+priority: (\S+)$", block, re.M)
+        key = (rule[1], wildcards[1] if wildcards else "")
+        priority[key] = float(level[1]) if level else 0.0
+    kernels = [v for (rule, _), v in priority.items() if rule == "compile_kernels"]
+    studies = {w: v for (rule, w), v in priority.items() if rule == "run_study"}
+    assert len(kernels) == len(_drivers(tiny)) and len(studies) == len(TINY_JOBS)
+    assert min(kernels) > max(studies.values())
+    estimate = {f"study={c.study}, case={c.case}": c.wall_time
+                for c in cost.estimate(cfg.load_config(tiny)).cases}
+    for wildcards, value in studies.items():
+        assert value == pytest.approx(1.0 + estimate.get(wildcards, 0.0)), wildcards
+    figures = [v for (rule, _), v in priority.items()
+               if rule in TINY_FIGURE_RULES - {"table3_comparison"}]
+    tables = [priority[("reproduction_table", "")], priority[("table3_comparison", "")]]
+    assert min(tables) > max(figures) and min(studies.values()) > max(tables)
 
 
 def test_the_thread_count_reaches_the_study_jobs(tmp_path, package):

@@ -7,6 +7,7 @@
     dualspin check-reproduction results/reproduction.csv [--strict]
     dualspin figure fig3|fig4 --out reports/figures/fig3 FILE.nc ...
     dualspin figure table3 --out reports/table3 results/reproduction.csv
+    dualspin kernels rocket --out results/kernels/rocket.CODE.txt
 
 Every command that makes something ends with one line on standard output: what it
 made, its key result (a study's first claim) and its wall time.  With ``--log FILE``
@@ -47,18 +48,19 @@ codes, as :mod:`argparse` does for a malformed command line.
 from __future__ import annotations
 
 import argparse
-import inspect
 import json
 import logging
 import signal
 import sys
 import time
 
-from . import __version__
-from . import config as cfg
-from . import console
-from .io.errors import DiskFullError, InputError, Interrupted
-from .model import ParameterError
+from . import __version__, console
+
+# The command line is built and parsed before anything heavy is imported: each command
+# imports what it needs (NumPy and the configuration in main, the studies, xarray,
+# Numba, Matplotlib in the command that uses them), so that ``dualspin --help`` and a
+# malformed command line cost no scientific import, and a job of the workflow pays for
+# its own imports only.
 
 log = logging.getLogger("dualspin")
 
@@ -88,6 +90,8 @@ TITLES = {
 
 
 def _load_slice(args) -> dict:
+    from . import config as cfg
+
     if args.slice is not None:
         # JSON text, or the path of a JSON file (what the workflow writes)
         text = args.slice
@@ -141,6 +145,7 @@ def _done(args, what: str) -> None:
 
 
 def cmd_run(args) -> None:
+    from . import config as cfg
     from .io import write_dataset
     from .studies import STUDY_FUNCTIONS
 
@@ -204,14 +209,16 @@ def cmd_check(args) -> None:
 
 
 def cmd_figure(args) -> None:
+    from . import config as cfg
     from .figures import FIGURES
-    from .figures.table3 import REQUIRED_COLUMNS
-    from .io import read_dataset
-    from .reproduction import read_table
+    from .io.errors import InputError
 
     if args.name not in FIGURES:
         raise cfg.ConfigError(f"figure {args.name!r}: must be one of {sorted(FIGURES)}")
     if args.name == "table3":
+        from .figures.table3 import REQUIRED_COLUMNS
+        from .reproduction import read_table
+
         if len(args.inputs) != 1:
             raise InputError(f"figure table3: takes one input, the reproduction table (CSV); "
                              f"got {len(args.inputs)}: {' '.join(args.inputs)}")
@@ -219,12 +226,15 @@ def cmd_figure(args) -> None:
         FIGURES["table3"](table, args.out)
         _done(args, f"{args.out}.{{csv,md,png,svg}} from {len(table)} claims")
     else:
+        from .io import read_dataset
+
         FIGURES[args.name]([read_dataset(p) for p in args.inputs], args.out)
         _done(args, f"{args.out}.{{png,svg}} from {len(args.inputs)} study outputs")
 
 
 def cmd_report(args) -> None:
     """The self-contained HTML reproduction report (``dualspin report --out FILE ...``)."""
+    from . import config as cfg
     from .report import write_report
 
     if args.config_json is not None:
@@ -237,8 +247,33 @@ def cmd_report(args) -> None:
     _done(args, f"{args.out} ({len(args.figures)} figures, {len(args.datasets)} study outputs)")
 
 
+def cmd_kernels(args) -> None:
+    """Compile one integration driver of the studies, or load it from Numba's cache; with
+    ``--out``, write its stamp, the file the workflow's study jobs that use it wait for."""
+    from . import config as cfg
+    from .io import atomic_path, code_version
+    from .studies.kernels import KERNELS, warm_up
+
+    if args.name not in KERNELS:
+        raise cfg.ConfigError(f"kernel {args.name!r}: must be one of {', '.join(KERNELS)}")
+    kernel = KERNELS[args.name]
+    done = warm_up(args.name)
+    how = {"compiled": f"compiled ({done.seconds:.1f} s)",
+           "loaded": f"loaded from the cache ({done.seconds:.1f} s)",
+           "ready": "ready"}[done.how]
+    log.info("%s: %s", _label(args), how)
+    if args.out is not None:
+        text = (f"kernel: {args.name}\ndriver: {kernel.describe()}\n"
+                f"code: {code_version(*kernel.code_modules())}\nwarm-up: {how}\n")
+        with atomic_path(args.out) as tmp:
+            tmp.write_text(text, encoding="utf-8")
+    _done(args, f"{args.out}, {how}" if args.out is not None else how)
+
+
 def _config_json(text: str, schema: str | None) -> dict:
     """The configuration given as JSON text (``--config-json``), parsed and validated."""
+    from . import config as cfg
+
     try:
         config = json.loads(text)
     except json.JSONDecodeError as exc:
@@ -251,6 +286,7 @@ def _config_json(text: str, schema: str | None) -> dict:
 
 def cmd_validate(args) -> None:
     """Check a configuration and print what it would cost (``dualspin.cost``)."""
+    from . import config as cfg
     from .cost import summary
 
     config = cfg.load_config(args.config, args.schema)
@@ -278,9 +314,18 @@ def study_purposes() -> dict[str, str]:
     return {name: _one_line(TITLES.get(name, "")) for name in STUDY_FUNCTIONS}
 
 
+def kernel_purposes() -> dict[str, str]:
+    """Every integration driver ``dualspin kernels`` compiles, with what it integrates."""
+    from .studies.kernels import KERNELS
+
+    return {name: _one_line(kernel.describe()) for name, kernel in KERNELS.items()}
+
+
 def figure_purposes() -> dict[str, str]:
     """Every figure and table the command draws, with the first paragraph of its docstring
     as its purpose (less the files it writes, which all figures share)."""
+    import inspect
+
     from .figures import FIGURES
 
     out = {}
@@ -308,7 +353,9 @@ class _Parser(argparse.ArgumentParser):
     def format_help(self) -> str:
         parts = {"studies": lambda: _listing("studies (dualspin run STUDY CASE)", study_purposes()),
                  "figures": lambda: _listing("figures and tables (dualspin figure NAME)",
-                                             figure_purposes())}
+                                             figure_purposes()),
+                 "kernels": lambda: _listing("integration kernels (dualspin kernels NAME)",
+                                             kernel_purposes())}
         self.epilog = "\n\n".join([parts[k]() for k in self.listings] + [EPILOG])
         return super().format_help()
 
@@ -392,6 +439,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--schema", help="JSON schema for --config")
     p.set_defaults(func=cmd_report)
 
+    p = sub.add_parser("kernels", parents=[logged], listings=("kernels",),
+                       help="compile an integration kernel of the studies (once per machine)",
+                       description="Compile the integration driver NAME of the studies, or "
+                                   "load it from Numba's cache, so that the jobs using it do "
+                                   "not compile it; --out writes a stamp file when done.")
+    p.add_argument("name", help="the driver: one of those listed below")
+    p.add_argument("--out", help="stamp file to write when the driver is ready")
+    p.set_defaults(func=cmd_kernels)
+
     p = sub.add_parser("validate-config", help="check a configuration file",
                        description="Check a configuration file and print what it would cost.")
     p.add_argument("config", help="YAML configuration file")
@@ -406,6 +462,8 @@ def _label(args) -> str:
         return f"{args.study}/{args.case}"
     if args.command == "figure":
         return args.name
+    if args.command == "kernels":
+        return f"kernels/{args.name}"
     return args.command
 
 
@@ -423,7 +481,10 @@ def _fail(command: str, message: str, code: int) -> None:
 
 
 def _job(args) -> str:
-    """The subcommand and, for ``run`` and ``figure``, what it makes: ``run study/case``."""
+    """The subcommand and, for ``run``, ``figure`` and ``kernels``, what it makes:
+    ``run study/case``, ``kernels rocket``."""
+    if args.command == "kernels":
+        return f"kernels {args.name}"
     return f"{args.command} {_label(args)}" if args.command in ("run", "figure") else args.command
 
 
@@ -448,9 +509,14 @@ def main(argv: list[str] | None = None) -> int:
         print(f"dualspin {args.command}: error: --log {args.log}: cannot be written "
               f"({exc.strerror or exc})", file=sys.stderr)
         raise SystemExit(EXIT_USER_ERROR) from None
+    # What every command needs, and the errors that become messages.
+    from .config import ConfigError
+    from .io.errors import DiskFullError, InputError, Interrupted
+    from .model import ParameterError
+
     try:
         args.func(args)
-    except (InputError, cfg.ConfigError, ParameterError) as exc:
+    except (InputError, ConfigError, ParameterError) as exc:
         _fail(_job(args), str(exc), EXIT_USER_ERROR)
     except json.JSONDecodeError as exc:
         _fail(_job(args), f"not valid JSON ({exc})", EXIT_USER_ERROR)

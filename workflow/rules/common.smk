@@ -11,7 +11,11 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import update_config
 
 from dualspin import config as dualspin_config
+from dualspin import cost as dualspin_cost
+from dualspin.figures import FIGURES
 from dualspin.io import atomic_path, code_version
+from dualspin.studies import STUDY_FUNCTIONS
+from dualspin.studies.kernels import KERNELS, kernels_for
 
 SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
 DEFAULT_CONFIGFILE = "config/config.yaml"
@@ -30,6 +34,7 @@ def run_config():
         DEFAULT_CONFIGFILE
     ]
     merged = {}
+    settings = copy.deepcopy(dict(workflow.config_settings.config))
     try:
         for path in files:
             if not Path(path).is_file():
@@ -37,7 +42,9 @@ def run_config():
                     f"configuration file {path!r}: not found (from {os.getcwd()})"
                 )
             update_config(merged, dualspin_config.load_config(path, SCHEMA))
-        update_config(merged, copy.deepcopy(dict(workflow.config_settings.config)))
+        if len(files) == 1 and not settings:
+            return merged  # one file, validated as it was read: nothing was merged
+        update_config(merged, settings)
         return dualspin_config.validate(merged, SCHEMA)
     except dualspin_config.ConfigError as exc:
         raise WorkflowError(str(exc)) from None
@@ -132,16 +139,86 @@ def module_code(*modules):
 
 def study_code(study):
     """The code of a simulation job: its study's module and the NetCDF writer."""
-    from dualspin.studies import STUDY_FUNCTIONS
-
-    return module_code(STUDY_FUNCTIONS[study].__module__, "dualspin.io.netcdf")
+    return module_code(STUDY_FUNCTIONS.module(study), "dualspin.io.netcdf")
 
 
 def figure_code(name):
     """The code of a figure or table job: the module of its drawing function."""
-    from dualspin.figures import FIGURES
+    return module_code(FIGURES.module(name))
 
-    return module_code(FIGURES[name].__module__)
+
+# -- integration kernels -------------------------------------------------------------
+# Each compiled integration driver the run's cases use is compiled (or loaded from
+# Numba's cache) by a job of its own, before the study jobs that use it start
+# (dualspin.studies.kernels: which case uses which driver). Its stamp file carries the
+# code version of the driver's modules in its name: an edit to them asks for a new
+# stamp, so the driver is compiled again once, before the jobs that use it, which
+# rerun anyway (their own code digest covers the same modules). Otherwise the stamp
+# stays, older than the results, and reruns nothing.
+
+
+def kernel_stamp(name):
+    """The stamp file of driver ``name``: ``results/kernels/<name>.<code version>.txt``."""
+    return f"results/kernels/{name}.{module_code(*KERNELS[name].code_modules())}.txt"
+
+
+def case_spec(study, case):
+    return config["studies"][study]["cases"][case]
+
+
+def kernel_stamps(wildcards):
+    """The stamps of the drivers a study job integrates with."""
+    spec = case_spec(wildcards.study, wildcards.case)
+    return [kernel_stamp(name) for name in kernels_for(wildcards.study, spec)]
+
+
+def remove_stale_stamps():
+    """Stamps (and their logs) of earlier code versions: no job reads them any more."""
+    for name in KERNELS:
+        current = Path(kernel_stamp(name)).name.removesuffix(".txt")
+        for folder, suffix in (
+            ("results/kernels", ".txt"),
+            ("results/logs/kernels", ".log"),
+        ):
+            for path in Path(folder).glob(f"{name}.*{suffix}"):
+                if path.name != current + suffix:
+                    path.unlink(missing_ok=True)
+
+
+if WRITES_SLICES:
+    remove_stale_stamps()
+
+
+# -- the order of the jobs ------------------------------------------------------------
+# Snakemake starts the ready jobs of highest priority first. A run takes longest when
+# a long job starts last, with the other cores idle: so the drivers first (every
+# integrating study waits for its own), then the study jobs by their estimated wall time
+# (dualspin.cost, the longest first), then the reproduction table and Table 3 (the
+# report waits on them), then the figures and the report.
+KERNEL_PRIORITY = 1.0e6
+TABLE_PRIORITY = 0.5
+
+
+@lru_cache(maxsize=None)
+def _estimated_seconds():
+    costs = dualspin_cost.estimate(config).cases
+    return {(c.study, c.case): min(c.wall_time, KERNEL_PRIORITY / 2) for c in costs}
+
+
+def study_priority(wildcards):
+    """1 + the estimated wall time of the job [s] (0 for a study the estimate omits)."""
+    return 1.0 + _estimated_seconds().get((wildcards.study, wildcards.case), 0.0)
+
+
+def kernel_priority(wildcards):
+    """Above every study job; among the drivers, the one the longest study job waits for
+    first."""
+    users = [
+        seconds
+        for (study, case), seconds in _estimated_seconds().items()
+        if KERNELS[wildcards.kernel].used_by(study, case_spec(study, case))
+    ]
+    return KERNEL_PRIORITY + max(users, default=0.0)
 
 
 # -- figure inputs and final targets -------------------------------------------------

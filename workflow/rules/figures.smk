@@ -49,6 +49,7 @@ rule table3_comparison:
         ),
     log:
         "results/logs/table3.log",
+    priority: TABLE_PRIORITY
     threads: 1
     params:
         code=figure_code("table3"),

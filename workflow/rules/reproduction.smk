@@ -8,6 +8,7 @@ rule reproduction_table:
         "results/reproduction.csv",
     log:
         "results/logs/reproduction.log",
+    priority: TABLE_PRIORITY
     threads: 1
     params:
         code=module_code("dualspin.reproduction", "dualspin.io.netcdf"),

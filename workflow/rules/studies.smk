@@ -8,6 +8,21 @@
 wildcard_constraints:
     study="|".join(dualspin_config.STUDIES),
     case="[A-Za-z0-9][A-Za-z0-9_-]*",
+    kernel="|".join(KERNELS),
+    code="[0-9a-f]+",
+
+
+# The integration driver `kernel` compiled once, before the study jobs that use it
+# (common.smk, kernel_stamp); one thread: the drivers compile side by side.
+rule compile_kernels:
+    output:
+        "results/kernels/{kernel}.{code}.txt",
+    log:
+        "results/logs/kernels/{kernel}.{code}.log",
+    priority: kernel_priority
+    threads: 1
+    shell:
+        "dualspin kernels {wildcards.kernel} --out {output} --log {log}"
 
 
 # A study job's numba pool (the batched integrations) has as many threads as Snakemake
@@ -20,10 +35,12 @@ wildcard_constraints:
 rule run_study:
     input:
         slice=slice_input,
+        kernels=kernel_stamps,
     output:
         "results/{study}/{case}.nc",
     log:
         "results/logs/{study}/{case}.log",
+    priority: study_priority
     threads: 1
     params:
         slice=lambda wc: slice_path(wc.study, wc.case),

@@ -1,0 +1,85 @@
+"""The registry of compiled integration drivers: every study case integrates with exactly
+the drivers it declares, and a warm-up compiles the very machine code the study runs."""
+
+from __future__ import annotations
+
+import logging
+
+import pytest
+
+from dualspin import config as cfg
+from dualspin.engine import batch
+from dualspin.sources import source_closure
+from dualspin.studies import STUDY_FUNCTIONS
+from dualspin.studies.kernels import KERNELS, kernels_for, warm_up
+from workflow_run import TINY
+
+TINY_CASES = [(study, case) for study, block in cfg.load_config(TINY)["studies"].items()
+              for case in block["cases"]]
+
+
+class _Records(logging.Handler):
+    def __init__(self):
+        super().__init__(logging.INFO)
+        self.kernels = []
+
+    def emit(self, record):
+        if getattr(record, "kernels", None) is not None:
+            self.kernels.append(record.kernels)
+
+
+@pytest.mark.parametrize("study, case", TINY_CASES)
+def test_a_case_integrates_with_the_drivers_it_declares_as_warmed_up(study, case, monkeypatch):
+    config = cfg.load_config(TINY)
+    spec = config["studies"][study]["cases"][case]
+    # Drivers built afresh in this test: the warm-up loads them, and any other
+    # driver or signature the study used would be built (and logged) again.
+    monkeypatch.setattr(batch, "_DRIVERS", {})
+    monkeypatch.setattr(batch, "_WATCHED", {})
+    calls = []
+    original = batch._WatchedDriver.__call__
+
+    def call(self, *args):
+        calls.append(self.label)
+        return original(self, *args)
+
+    monkeypatch.setattr(batch._WatchedDriver, "__call__", call)
+    declared = kernels_for(study, spec)
+    for name in declared:
+        assert warm_up(name).how in ("compiled", "loaded")
+    warmed, calls[:] = set(calls), []
+    assert len(warmed) == len(declared)
+    records = _Records()
+    batch.log.addHandler(records)
+    monkeypatch.setattr(batch.log, "level", logging.INFO)
+    try:
+        STUDY_FUNCTIONS[study](cfg.case_slice(config, study, case))
+    finally:
+        batch.log.removeHandler(records)
+    assert set(calls) == warmed, f"{study}/{case} integrates with {set(calls)}"
+    assert records.kernels == []            # nothing compiled or loaded: all warmed up
+
+
+def test_every_driver_is_declared_by_the_studies_it_names():
+    for name, kernel in KERNELS.items():
+        assert kernel.studies and set(kernel.studies) <= set(STUDY_FUNCTIONS), name
+        assert kernel.used_by(kernel.studies[0], dict(kernel.case))
+        assert not kernel.used_by("eigenvalues", dict(kernel.case))
+    assert kernels_for("projection_sequence", {"component": "delta2"}) == ["rocket_section_delta2"]
+    assert kernels_for("hopf", {}) == ["rocket", "rocket_variational"]
+    assert kernels_for("eigenvalues", {}) == []
+
+
+def test_a_drivers_code_is_part_of_the_code_of_every_study_using_it():
+    """So that a new stamp (its name carries the driver's code version) only ever comes
+    with a change that reruns the studies using it anyway."""
+    for name, kernel in KERNELS.items():
+        driver = set(source_closure(*kernel.code_modules()))
+        for study in kernel.studies:
+            job = set(source_closure(STUDY_FUNCTIONS.module(study), "dualspin.io.netcdf"))
+            assert driver <= job, (name, study, sorted(driver - job))
+
+
+def test_an_unknown_driver_is_named_with_the_known_ones():
+    with pytest.raises(KeyError, match="kernel 'nope': must be one of rocket, "):
+        warm_up("nope")
