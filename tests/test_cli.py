@@ -179,7 +179,6 @@ def test_run_help_explains_the_log_and_the_progress_bar(capsys):
 
 
 def test_kernels_readies_one_driver_and_writes_its_stamp(tmp_path, capsys):
-    from dualspin.io import code_version
     from dualspin.studies.kernels import KERNELS
 
     stamp = tmp_path / "kernels" / "rocket.txt"
@@ -189,8 +188,8 @@ def test_kernels_readies_one_driver_and_writes_its_stamp(tmp_path, capsys):
     assert any(how in out for how in ("compiled (", "loaded from the cache (", "ready")), out
     lines = dict(line.split(": ", 1) for line in stamp.read_text().splitlines())
     assert lines["kernel"] == "rocket"
-    assert lines["code"] == code_version(*KERNELS["rocket"].code_modules())
     assert lines["driver"] == KERNELS["rocket"].describe()
+    assert lines["warm-up"] in out
 
 
 def test_an_unknown_kernel_is_a_one_line_error_and_writes_nothing(tmp_path, capsys):

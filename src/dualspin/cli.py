@@ -251,7 +251,7 @@ def cmd_kernels(args) -> None:
     """Compile one integration driver of the studies, or load it from Numba's cache; with
     ``--out``, write its stamp, the file the workflow's study jobs that use it wait for."""
     from . import config as cfg
-    from .io import atomic_path, code_version
+    from .io import atomic_path
     from .studies.kernels import KERNELS, warm_up
 
     if args.name not in KERNELS:
@@ -263,8 +263,7 @@ def cmd_kernels(args) -> None:
            "ready": "ready"}[done.how]
     log.info("%s: %s", _label(args), how)
     if args.out is not None:
-        text = (f"kernel: {args.name}\ndriver: {kernel.describe()}\n"
-                f"code: {code_version(*kernel.code_modules())}\nwarm-up: {how}\n")
+        text = f"kernel: {args.name}\ndriver: {kernel.describe()}\nwarm-up: {how}\n"
         with atomic_path(args.out) as tmp:
             tmp.write_text(text, encoding="utf-8")
     _done(args, f"{args.out}, {how}" if args.out is not None else how)
