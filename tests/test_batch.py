@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import math
+import re
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -10,7 +13,7 @@ from numba import njit
 from scipy.integrate import solve_ivp
 
 from dualspin.engine import BatchSolution, CompiledSystem, integrate_batch
-from dualspin.engine._dop853 import build_driver
+from dualspin.engine._dop853 import build_driver, driver_key
 from dualspin.model.classic import (BRUSSELATOR_PARAMETERS, LORENZ_PARAMETERS, brusselator_rhs,
                                     brusselator_rhs_compiled, lorenz_rhs, lorenz_rhs_compiled)
 
@@ -263,6 +266,127 @@ def test_no_crossings_are_recorded_after_a_divergence():
     assert sol.status[0] == 1 and sol.t_diverged[0] == pytest.approx(8.0, rel=1e-9)
     assert sol.n_crossings[0] == 1
     assert sol.crossing_time[0, 0] == pytest.approx(1.5 * np.pi, rel=1e-9)
+
+
+# -- a bound on the divergence function's growth ------------------------------------------
+@njit
+def u_above_bound_or_trap(x, p):
+    """``u − X``, except ``+1`` wherever ``x < −0.5``, which its declared bound (it
+    depends on ``u`` alone) says it cannot be: a trap for evaluations the bound rules out."""
+    if x[0] < -0.5:
+        return 1.0
+    return x[2] - p[3]
+
+
+TRAPPED = CompiledSystem(pair_rhs, ("x", "v", "u"), ("omega", "a", "c", "X", "L"),
+                         divergence=u_above_bound_or_trap)
+
+
+def trapped_bounded() -> CompiledSystem:
+    """:data:`TRAPPED` with the bound ``|Δg| ≤ |Δu|`` declared."""
+    return CompiledSystem(pair_rhs, TRAPPED.state_names, TRAPPED.parameter_names,
+                          divergence=u_above_bound_or_trap, divergence_lipschitz=(0.0, 0.0, 1.0))
+
+
+def test_a_bound_on_the_divergence_function_leaves_every_result_unchanged():
+    # |Δ(u − X)| = |Δu|: the bound holds while x stays above −0.5 (amplitudes 0.3).
+    # Growing u crosses X = 2 or 3 (or not, a < 0 or X far), at a point found by
+    # root-finding; the section and the samples run up to it.
+    a = np.array([0.3, 0.5, -0.4, 0.2, 0.8, 0.0])
+    X = np.array([2.0, 3.0, 2.0, FAR, 2.0, 2.0])
+    params, x0 = _params(omega=1.3, a=a, X=X), _states(x=0.3, u=[1.0, 0.5, 1.5, 1.0, 1.9, 1.0])
+    kw = dict(sample_interval=0.05, section=position, section_direction=0, max_crossings=8)
+    every = integrate_batch(TRAPPED, params, x0, 12.0, **kw)
+    bounded = integrate_batch(trapped_bounded(), params, x0, 12.0, **kw)
+    assert list(every.status) == [1, 1, 0, 0, 1, 0]
+    assert every.t_diverged[4] < every.t_diverged[0] < every.t_diverged[1]
+    for name in ("status", "final_time", "final_state", "samples", "n_steps", "n_rejected",
+                 "crossing_time", "crossing_state", "n_crossings"):
+        np.testing.assert_array_equal(getattr(bounded, name), getattr(every, name), err_msg=name)
+
+
+def test_the_divergence_function_is_not_evaluated_where_its_bound_shows_it_negative():
+    # u stays 0 (a = c = 0), so g(x_ref) = −1 and the bound keeps g ≤ 0 everywhere: the
+    # trap at x < −0.5 (first at t = 2π/3) is never met, while evaluating g at every
+    # step meets it in the step that reaches it.
+    params, x0 = _params(X=1.0), _states(x=1.0, u=0.0)
+    every = integrate_batch(TRAPPED, params, x0, 5.0)
+    bounded = integrate_batch(trapped_bounded(), params, x0, 5.0)
+    assert every.status[0] == 1 and 2.0 * np.pi / 3.0 <= every.t_diverged[0] < 2.5
+    assert bounded.status[0] == 0 and bounded.final_time[0] == 5.0
+
+
+def test_the_rocket_divergence_function_keeps_its_declared_bound():
+    from dualspin.studies.common import rocket_compiled_system
+
+    rocket = rocket_compiled_system()
+    w = np.asarray(rocket.divergence_lipschitz)
+    p = np.zeros(rocket.n_parameters)
+    rng = np.random.default_rng(7)
+    for spread in (3.0, 0.1, 1e-4):
+        a = rng.uniform(-3.2, 3.2, (2000, 4))
+        b = a + rng.normal(0.0, spread, a.shape)
+        change = np.abs([rocket.divergence(x, p) - rocket.divergence(y, p) for x, y in zip(a, b)])
+        assert np.all(change <= np.sqrt(np.sum((w * (a - b)) ** 2, axis=1)) * (1 + 1e-12))
+
+
+def test_divergence_bounds_are_checked():
+    with pytest.raises(ValueError, match="divergence_lipschitz = .* but no divergence"):
+        CompiledSystem(pair_rhs, ("x", "v", "u"), (), divergence_lipschitz=(0, 0, 1))
+    for weights in ((0, 1), (0, -1, 1), (0, np.nan, 1), "abc"):
+        with pytest.raises(ValueError, match=r"divergence_lipschitz = .*: must be 3 finite "
+                                             r"numbers >= 0, one per state \(x, v, u\)"):
+            CompiledSystem(pair_rhs, ("x", "v", "u"), (), divergence=u_above_bound,
+                           divergence_lipschitz=weights)
+
+
+# -- the driver and its coefficients -------------------------------------------------------
+def test_the_tableau_is_scipys_to_the_last_bit():
+    from scipy.integrate._ivp import dop853_coefficients as scipy_tableau
+
+    from dualspin.engine import _dop853_tableau as tableau
+
+    arrays = {"A": np.zeros((16, 16)), "B": np.zeros(12), "E5_": np.zeros(13),
+              "E3_": np.zeros(13), "D": np.zeros((4, 16))}
+    pattern = re.compile(r"(A|B|E5_|E3_|D)(\d+)(?:_(\d+))?")
+    floats = {name: value for name, value in vars(tableau).items() if isinstance(value, float)}
+    for name, value in floats.items():
+        prefix, first, second = pattern.fullmatch(name).groups()
+        if prefix == "A":
+            arrays["A"][int(first) - 1, int(second) - 1] = value
+        elif prefix == "D":
+            arrays["D"][int(first) - 4, int(second) - 1] = value
+        else:
+            arrays[prefix][int(first) - 1] = value
+    arrays["A"][12, :12] = arrays["B"]          # row 13 of SciPy's tableau is b
+    expected = {"A": scipy_tableau.A, "B": scipy_tableau.B, "E5_": scipy_tableau.E5,
+                "E3_": scipy_tableau.E3, "D": scipy_tableau.D}
+    for key, ours in arrays.items():
+        theirs = np.asarray(expected[key], dtype=np.float64)
+        assert ours.shape == theirs.shape, key
+        np.testing.assert_array_equal(ours.view(np.int64), theirs.view(np.int64), err_msg=key)
+
+
+def test_the_engine_is_imported_without_scipy_integrate():
+    done = subprocess.run([sys.executable, "-c", "import sys, dualspin.engine.batch; "
+                           "print(sorted(m for m in sys.modules if m.startswith('scipy.integrate')))"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"
+
+
+def test_a_driver_is_built_for_one_dimension():
+    def name(**kw):
+        return build_driver(lorenz_rhs_compiled, **kw)[0].py_func.__qualname__
+
+    assert "_n3_" in name(dimension=3) and "_n0_" in name()
+    assert len({name(dimension=3), name(dimension=4), name()}) == 3
+    assert driver_key(lorenz_rhs_compiled, dimension=3) != driver_key(lorenz_rhs_compiled)
+    assert driver_key(pair_rhs, u_above_bound, lipschitz=True) != driver_key(pair_rhs, u_above_bound)
+    for bad in (0, -2, 2.5, True, "3"):
+        with pytest.raises(ValueError, match=rf"dimension = {re.escape(repr(bad))}: must be None "
+                                             r"or an integer >= 1"):
+            build_driver(lorenz_rhs_compiled, dimension=bad)
 
 
 # -- contract and validation ---------------------------------------------------------------

@@ -54,7 +54,7 @@ PROBE = textwrap.dedent('''
         ref = solve_ivp(lambda t, x: rhs(x, q), (0.0, t_end), x0, method="DOP853",
                         rtol=1e-10, atol=1e-12)
         refs[scale] = ref.y[:, -1].tolist()
-    stats = batch._DRIVERS[(system.rhs, system.divergence, None)].stats
+    stats = next(iter(batch._DRIVERS.values())).stats    # the one driver of this process
     print(json.dumps({
         "package": dualspin.__file__,
         "status": int(sol.status[0]),
@@ -197,6 +197,50 @@ def test_driver_name_follows_the_kernels_called_from_another_file(package_copy):
 
     swap_lines(model / "parameters.py", '    "mass": FieldSpec(', '    "length": FieldSpec(')
     assert driver_name(tmp_path, env) not in (first, helper)
+
+
+# x' = −k x for any number of states, outside the package, integrated with argv[1] states.
+DECAY = textwrap.dedent('''
+    import json, sys
+    import numpy as np
+    from numba import njit
+    from dualspin.engine import batch
+    from dualspin.engine.batch import CompiledSystem, integrate_batch
+
+    @njit
+    def decay(x, p, out):
+        for i in range(x.size):
+            out[i] = -p[0] * x[i]
+
+    n = int(sys.argv[1])
+    system = CompiledSystem(decay, tuple(f"x{i}" for i in range(n)), ("k",))
+    sol = integrate_batch(system, [0.5], np.arange(1.0, n + 1.0), 2.0)
+    stats = next(iter(batch._DRIVERS.values())).stats
+    print(json.dumps({"final": sol.final_state[0].tolist(),
+                      "hits": sum(stats.cache_hits.values()),
+                      "misses": sum(stats.cache_misses.values())}))
+''')
+
+
+def test_a_driver_cached_for_one_dimension_is_not_loaded_for_another(package_copy):
+    tmp_path, env = package_copy
+    (tmp_path / "decay.py").write_text(DECAY, encoding="utf-8")
+
+    def run(n: int) -> dict:
+        done = subprocess.run([sys.executable, str(tmp_path / "decay.py"), str(n)], env=env,
+                              cwd=tmp_path, capture_output=True, text=True, timeout=600)
+        assert done.returncode == 0, done.stderr
+        out = json.loads(done.stdout.strip().splitlines()[-1])
+        np.testing.assert_allclose(out["final"], np.arange(1.0, n + 1.0) * np.exp(-1.0),
+                                   rtol=1e-9)
+        return out
+
+    three = run(3)
+    assert three["misses"] >= 1 and three["hits"] == 0
+    five = run(5)                     # same functions, another dimension: compiled anew
+    assert five["misses"] >= 1 and five["hits"] == 0
+    again = run(3)
+    assert again["hits"] >= 1 and again["misses"] == 0
 
 
 def test_driver_name_follows_the_globals_numba_freezes(monkeypatch):

@@ -1,33 +1,57 @@
 r"""Compiled DOP853 kernels behind :func:`dualspin.engine.batch.integrate_batch`.
 
 The Butcher tableau, the error-estimator weights ``E3``/``E5`` and the dense-output
-matrix ``D`` are SciPy's (``scipy.integrate._ivp.dop853_coefficients``), read once
-at import and frozen into the machine code as constants.  The step, the error norm,
-the step-size control, the initial step and the 7th-order interpolant follow
-``scipy/integrate/_ivp/rk.py`` (class ``DOP853``) and ``common.py``
-(``select_initial_step``) line by line, so that one trajectory here reproduces
-``solve_ivp(method="DOP853")`` up to rounding.
+matrix ``D`` are SciPy's (``scipy.integrate._ivp.dop853_coefficients``), copied to
+:mod:`dualspin.engine._dop853_tableau` as named constants (a test holds them equal to
+SciPy's bit for bit; the copy keeps ``scipy.integrate`` out of the engine's import)
+and frozen into the machine code.  The step, the error norm, the step-size control,
+the initial step and the 7th-order interpolant follow ``scipy/integrate/_ivp/rk.py``
+(class ``DOP853``) and ``common.py`` (``select_initial_step``), so that one trajectory
+here reproduces ``solve_ivp(method="DOP853")`` up to rounding.
+
+What the machine code does per step
+-----------------------------------
+The cost of a step is its twelve evaluations of the right-hand side; the rest is
+kept off their way:
+
+* the stages are written out, summing only the non-zero ``a_sj`` (as Hairer's
+  ``dop853.f`` does), with the stages ``K`` stage-major (rows of length ``n``);
+* a driver is built for one dimension ``n`` (``_N``), so that every loop over the
+  components has a constant trip count and is unrolled;
+* the 8th-order solution, the two error estimates and the error norm are one pass
+  over the components, and the step-size factor ``0.9 err^(−1/8)`` (three square
+  roots, each correctly rounded: within rounding of the power) is computed before
+  ``f(y_new)``, which does not wait for it;
+* the work arrays, the parameters and the output rows are used through views that
+  Numba does not reference-count (:func:`_borrowed`): each view of a counted array
+  costs two atomic operations, about a tenth of a step.  Their memory is owned by
+  arrays that live across the call (the arguments, the driver's work array);
+* with a bound on the growth of the divergence function ``g``
+  (``divergence_lipschitz`` of the system), ``g`` is evaluated only where the bound
+  cannot show ``g ≤ 0``: far from the bound the check costs a distance.
 
 How the system enters the machine code
 --------------------------------------
 The functions below whose names end in ``_template`` are *not* compiled as they
 stand: they call the module globals ``_RHS``, ``_DIV`` and ``_SEC`` (placeholders
-here).  :func:`build_driver` copies them into a fresh namespace in which those
-names are the system's own ``@njit`` functions and compiles the copies, so the
-right-hand side is a direct, inlinable call.  Passing the ``@njit`` functions as
-*arguments* instead would also work within one process, but Numba then embeds the
-dispatcher's address in the code, which it refuses to write to its on-disk cache;
-binding them as globals keeps the compiled driver cacheable across processes.
+here) and read ``_N``, ``_HAS_DIV``, ``_HAS_SEC`` and ``_HAS_LIPSCHITZ``.
+:func:`build_driver` copies them into a fresh namespace in which those names are the
+system's own ``@njit`` functions and constants and compiles the copies, so the
+right-hand side is a direct call.  Passing the ``@njit`` functions as *arguments*
+instead would also work within one process, but Numba then embeds the dispatcher's
+address in the code, which it refuses to write to its on-disk cache; binding them as
+globals keeps the compiled driver cacheable across processes.
 
 The on-disk cache
 -----------------
 Only the driver is written to Numba's on-disk cache, under a name that carries
 :func:`driver_key`: a digest of the source closures (:mod:`dualspin.sources`) of
 every module defining a function compiled into it, of those functions' bytecode
-and frozen globals, and of the Python, NumPy, Numba and llvmlite versions.  A
-driver is thus loaded only if nothing it was built from has changed, however far
-away (reordering the fields of :mod:`dualspin.model.parameters` moves the slots
-the right-hand side reads); comments and docstrings do not cause a rebuild.
+and frozen globals, of the dimension and events it is built for, and of the Python,
+NumPy, Numba and llvmlite versions.  A driver is thus loaded only if nothing it was
+built from has changed, however far away (reordering the fields of
+:mod:`dualspin.model.parameters` moves the slots the right-hand side reads);
+comments and docstrings do not cause a rebuild.
 
 The rule that keeps this true: **a kernel that is compiled into a driver — a
 right-hand side, a divergence or section function, any helper they call, the
@@ -62,31 +86,31 @@ import llvmlite
 import numba
 import numpy as np
 from numba import njit, prange
+from numba.core import cgutils
+from numba.core import types as nbtypes
 from numba.core.dispatcher import Dispatcher
-from scipy.integrate._ivp import dop853_coefficients as _coefficients
+from numba.extending import intrinsic
 
 from ..sources import module_file, source_digest
+from . import _dop853_tableau as T
 
 __all__ = ["STATUS_OK", "STATUS_DIVERGED", "STATUS_FAILED", "build_driver", "driver_key"]
 
-# -- Butcher tableau (compile-time constants) ----------------------------------------------
-N_STAGES = int(_coefficients.N_STAGES)                        # 12 stages of the 8th-order step
-N_STAGES_EXTENDED = int(_coefficients.N_STAGES_EXTENDED)      # + FSAL + 3 for dense output
-INTERPOLATOR_POWER = int(_coefficients.INTERPOLATOR_POWER)    # 7: degree of the interpolant
-A = np.ascontiguousarray(_coefficients.A, dtype=np.float64)   # (16, 16), lower triangular
-B = np.ascontiguousarray(_coefficients.B, dtype=np.float64)   # (12,)
-E3 = np.ascontiguousarray(_coefficients.E3, dtype=np.float64)  # (13,) 3rd-order estimator
-E5 = np.ascontiguousarray(_coefficients.E5, dtype=np.float64)  # (13,) 5th-order estimator
-D = np.ascontiguousarray(_coefficients.D, dtype=np.float64)   # (4, 16) dense-output rows 3..6
+# -- the method (its coefficients are compile-time constants in _dop853_tableau) ----------
+N_STAGES = 12             # stages of the 8th-order step
+N_STAGES_EXTENDED = 16    # + f(y_new) (first same as last) + 3 for the dense output
+INTERPOLATOR_POWER = 7    # degree of the interpolant
+WORK_ROWS = N_STAGES_EXTENDED + INTERPOLATOR_POWER + 6   # K, F and six states per trajectory
 
-# Step-size control of rk.py: h_new = h · min(MAX, max(MIN, SAFETY · err^(−1/(q+1)))), q = 7.
+# Step-size control of rk.py: h_new = h · min(MAX, max(MIN, SAFETY · err^(−1/(q+1)))), q = 7
+# (the power as three square roots, in _step).
 SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
-ERROR_EXPONENT = -1.0 / 8.0
 INITIAL_STEP_EXPONENT = 1.0 / 8.0
 
-ROOT_RTOL = 1e-12      # relative time tolerance of the event root finder
+LIPSCHITZ_MARGIN = 1e-6  # share of |g| kept for rounding where g is not evaluated
+ROOT_RTOL = 1e-12        # relative time tolerance of the event root finder
 ROOT_MAX_ITER = 200    # Illinois + bisection fallback converges far sooner
 
 STATUS_OK = 0          # reached t_end
@@ -99,11 +123,41 @@ _DIV = None
 _SEC = None
 _HAS_DIV = False
 _HAS_SEC = False
+_HAS_LIPSCHITZ = False
+_N = 0        # the dimension n of the system; 0: read from the state at run time
 # ... and to the compiled copies of the templates, which call each other by these names.
-_stages = _step = _dense = _initial_step = _event_value = _locate = _integrate_one = None
+_dimension = _dense_eval = _below_bound = _step = _dense = _initial_step = None
+_event_value = _locate = _integrate_one = None
 
 
 # -- system-independent kernels ------------------------------------------------------------
+@intrinsic
+def _borrowed(typingctx, array):
+    """A view of ``array`` that holds no reference to its memory.
+
+    Numba counts the references to an array's memory and updates the count, with an
+    atomic operation, whenever a view is made, passed on or dropped.  The view made
+    here has no memory-info pointer, so all of that is skipped: it must not outlive
+    the array it views (here: the arguments and the work array of one trajectory).
+    """
+    if not isinstance(array, nbtypes.Array):
+        return None
+
+    def codegen(context, builder, signature, args):
+        src = context.make_array(array)(context, builder, value=args[0])
+        out = context.make_array(array)(context, builder)
+        out.meminfo = cgutils.get_null_value(out.meminfo.type)
+        out.parent = cgutils.get_null_value(out.parent.type)
+        out.nitems = src.nitems
+        out.itemsize = src.itemsize
+        out.data = src.data
+        out.shape = src.shape
+        out.strides = src.strides
+        return out._getvalue()
+
+    return array(array), codegen
+
+
 @njit
 def _all_finite(x):
     for i in range(x.size):
@@ -134,105 +188,185 @@ def _copy(src, dst):
         dst[i] = src[i]
 
 
-@njit
-def _error_norm(K, h, y, y_new, rtol, atol):
-    r"""DOP853's combined error estimate (HNW I, §II.10).
+# -- templates calling the system (see the module docstring) -------------------------------
+def _dimension_template(y):
+    """``n``: the constant ``_N`` of a driver built for one dimension, else ``y.size``."""
+    return _N if _N > 0 else y.size
 
-    With ``sc_i = atol_i + rtol·max(|y_i|, |y_new_i|)``, ``e5 = Σ_j E5_j K_j`` and
-    ``e3 = Σ_j E3_j K_j`` (sums of squares over the components ``i``):
 
-        ``err = |h| ‖e5/sc‖² / sqrt(n (‖e5/sc‖² + 0.01 ‖e3/sc‖²))``.
+def _below_bound_template(x, x_ref, g_ref, weights):
+    r"""Whether ``g(x) ≤ 0`` follows from ``g(x_ref) = g_ref`` and the bound on ``g``'s growth.
 
-    As ``h e5 = O(h⁶)`` and ``h e3 = O(h⁴)``, ``err = O(h⁸)``: hence the exponent
-    ``−1/8`` of the step control.  The step is accepted when ``err < 1``.
+    With ``|g(x) − g(x′)| ≤ ‖w∘(x − x′)‖₂`` for all states, ``g(x) ≤ g_ref + ‖w∘(x − x_ref)‖₂``,
+    which is ``≤ 0`` when the distance is at most ``−g_ref``; the test keeps
+    ``LIPSCHITZ_MARGIN·|g_ref|`` of it for the rounding of ``g`` and of the distance.
     """
-    n = y.size
-    err5 = 0.0
-    err3 = 0.0
-    for i in range(n):
-        sc = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
-        e5 = 0.0
-        e3 = 0.0
-        for j in range(N_STAGES + 1):
-            e5 += E5[j] * K[j, i]
-            e3 += E3[j] * K[j, i]
-        err5 += (e5 / sc) ** 2
-        err3 += (e3 / sc) ** 2
-    if err5 == 0.0 and err3 == 0.0:
-        return 0.0
-    return abs(h) * err5 / math.sqrt((err5 + 0.01 * err3) * n)
+    if not (-np.inf < g_ref <= 0.0):
+        return False
+    d2 = 0.0
+    for i in range(_dimension(x)):
+        d = weights[i] * (x[i] - x_ref[i])
+        d2 += d * d
+    reach = g_ref * (1.0 - LIPSCHITZ_MARGIN)
+    return d2 <= reach * reach
 
 
-@njit
-def _dense_eval(theta, y_old, F, out):
+def _dense_eval_template(theta, y_old, F, out):
     """Evaluate the 7th-order interpolant at ``θ = (τ − t_old)/h`` into ``out``.
 
     Horner-like nesting of rk.py's ``Dop853DenseOutput``: the factors alternate
     between ``θ`` and ``1 − θ``, innermost ``F[6]``.
     """
-    for i in range(y_old.size):
-        acc = 0.0
-        for k in range(INTERPOLATOR_POWER - 1, -1, -1):
-            acc += F[k, i]
-            if (INTERPOLATOR_POWER - 1 - k) % 2 == 0:
-                acc *= theta
-            else:
-                acc *= 1.0 - theta
+    phi = 1.0 - theta
+    for i in range(_dimension(y_old)):
+        acc = F[6, i] * theta
+        acc = (acc + F[5, i]) * phi
+        acc = (acc + F[4, i]) * theta
+        acc = (acc + F[3, i]) * phi
+        acc = (acc + F[2, i]) * theta
+        acc = (acc + F[1, i]) * phi
+        acc = (acc + F[0, i]) * theta
         out[i] = y_old[i] + acc
 
 
-# -- templates calling the system (see the module docstring) -------------------------------
-def _stages_template(y, h, p, K, tmp, first, last):
-    """Stages ``K[s] = f(y + h Σ_{j<s} A[s, j] K[j])`` for ``first ≤ s < last``."""
-    n = y.size
-    for s in range(first, last):
-        for i in range(n):
-            acc = 0.0
-            for j in range(s):
-                acc += A[s, j] * K[j, i]
-            tmp[i] = y[i] + acc * h
-        _RHS(tmp, p, K[s])
+def _step_template(y, h, p, K, y_new, tmp, rtol, atol):
+    r"""One DOP853 step of size ``h`` from ``y``, ``K[0] = f(y)``; returns its error ``err``.
 
+    Stages ``k_s = f(y + h Σ_{j<s} a_{sj} k_j)``, ``s = 2 … 12``, into ``K[1:12]`` (only
+    the non-zero ``a_{sj}`` of the tableau are summed), then in one pass over the
+    components the 8th-order solution ``y_new = y + h Σ_j b_j k_j``, the estimators
+    ``e5 = Σ_j E5_j k_j``, ``e3 = Σ_j E3_j k_j`` and, with
+    ``sc_i = atol_i + rtol·max(|y_i|, |y_new_i|)``, the sums of squares of ``e5/sc``
+    and ``e3/sc`` (HNW I, §II.10):
 
-def _step_template(y, f, h, p, K, y_new, f_new, tmp):
-    """One DOP853 step of size ``h`` from ``(y, f = f(y))``: stages into ``K[0:13]``.
+        ``err = |h| ‖e5/sc‖² / sqrt(n (‖e5/sc‖² + 0.01 ‖e3/sc‖²))``.
 
-    Writes the 8th-order solution into ``y_new`` and ``f(y_new)`` into ``f_new`` and
-    ``K[12]`` (first same as last: it is the next step's ``f``).
+    As ``h e5 = O(h⁶)`` and ``h e3 = O(h⁴)``, ``err = O(h⁸)``: hence the exponent
+    ``−1/8`` of the step control.  The step is accepted when ``err < 1``.
+    ``f(y_new)`` goes to ``K[12]``: it is the next step's ``k_1``.  ``err`` is +∞ when
+    ``y_new`` or ``f(y_new)`` is not finite (``x·0`` is NaN exactly for non-finite ``x``).
     """
-    n = y.size
+    n = _dimension(y)
     for i in range(n):
-        K[0, i] = f[i]
-    _stages(y, h, p, K, tmp, 1, N_STAGES)
+        tmp[i] = y[i] + h * (T.A2_1 * K[0, i])
+    _RHS(tmp, p, K[1])
     for i in range(n):
-        acc = 0.0
-        for j in range(N_STAGES):
-            acc += B[j] * K[j, i]
-        y_new[i] = y[i] + h * acc
-    _RHS(y_new, p, f_new)
+        tmp[i] = y[i] + h * (T.A3_1 * K[0, i] + T.A3_2 * K[1, i])
+    _RHS(tmp, p, K[2])
     for i in range(n):
-        K[N_STAGES, i] = f_new[i]
+        tmp[i] = y[i] + h * (T.A4_1 * K[0, i] + T.A4_3 * K[2, i])
+    _RHS(tmp, p, K[3])
+    for i in range(n):
+        tmp[i] = y[i] + h * (T.A5_1 * K[0, i] + T.A5_3 * K[2, i] + T.A5_4 * K[3, i])
+    _RHS(tmp, p, K[4])
+    for i in range(n):
+        tmp[i] = y[i] + h * (T.A6_1 * K[0, i] + T.A6_4 * K[3, i] + T.A6_5 * K[4, i])
+    _RHS(tmp, p, K[5])
+    for i in range(n):
+        tmp[i] = y[i] + h * (T.A7_1 * K[0, i] + T.A7_4 * K[3, i] + T.A7_5 * K[4, i]
+                             + T.A7_6 * K[5, i])
+    _RHS(tmp, p, K[6])
+    for i in range(n):
+        tmp[i] = y[i] + h * (T.A8_1 * K[0, i] + T.A8_4 * K[3, i] + T.A8_5 * K[4, i]
+                             + T.A8_6 * K[5, i] + T.A8_7 * K[6, i])
+    _RHS(tmp, p, K[7])
+    for i in range(n):
+        tmp[i] = y[i] + h * (T.A9_1 * K[0, i] + T.A9_4 * K[3, i] + T.A9_5 * K[4, i]
+                             + T.A9_6 * K[5, i] + T.A9_7 * K[6, i] + T.A9_8 * K[7, i])
+    _RHS(tmp, p, K[8])
+    for i in range(n):
+        tmp[i] = y[i] + h * (T.A10_1 * K[0, i] + T.A10_4 * K[3, i] + T.A10_5 * K[4, i]
+                             + T.A10_6 * K[5, i] + T.A10_7 * K[6, i] + T.A10_8 * K[7, i]
+                             + T.A10_9 * K[8, i])
+    _RHS(tmp, p, K[9])
+    for i in range(n):
+        tmp[i] = y[i] + h * (T.A11_1 * K[0, i] + T.A11_4 * K[3, i] + T.A11_5 * K[4, i]
+                             + T.A11_6 * K[5, i] + T.A11_7 * K[6, i] + T.A11_8 * K[7, i]
+                             + T.A11_9 * K[8, i] + T.A11_10 * K[9, i])
+    _RHS(tmp, p, K[10])
+    for i in range(n):
+        tmp[i] = y[i] + h * (T.A12_1 * K[0, i] + T.A12_4 * K[3, i] + T.A12_5 * K[4, i]
+                             + T.A12_6 * K[5, i] + T.A12_7 * K[6, i] + T.A12_8 * K[7, i]
+                             + T.A12_9 * K[8, i] + T.A12_10 * K[9, i] + T.A12_11 * K[10, i])
+    _RHS(tmp, p, K[11])
+    err5 = 0.0
+    err3 = 0.0
+    finite = 0.0
+    for i in range(n):
+        k1, k6, k7, k8 = K[0, i], K[5, i], K[6, i], K[7, i]
+        k9, k10, k11, k12 = K[8, i], K[9, i], K[10, i], K[11, i]
+        b = (T.B1 * k1 + T.B6 * k6 + T.B7 * k7 + T.B8 * k8 + T.B9 * k9 + T.B10 * k10 + T.B11 * k11
+             + T.B12 * k12)
+        e5 = (T.E5_1 * k1 + T.E5_6 * k6 + T.E5_7 * k7 + T.E5_8 * k8 + T.E5_9 * k9 + T.E5_10 * k10
+              + T.E5_11 * k11 + T.E5_12 * k12)
+        e3 = (T.E3_1 * k1 + T.E3_6 * k6 + T.E3_7 * k7 + T.E3_8 * k8 + T.E3_9 * k9 + T.E3_10 * k10
+              + T.E3_11 * k11 + T.E3_12 * k12)
+        yi = y[i] + h * b
+        y_new[i] = yi
+        finite += yi * 0.0
+        sc = atol[i] + max(abs(y[i]), abs(yi)) * rtol
+        err5 += (e5 / sc) ** 2
+        err3 += (e3 / sc) ** 2
+    if err5 == 0.0 and err3 == 0.0:
+        err = 0.0
+        scale = np.inf
+    else:
+        err = abs(h) * err5 / math.sqrt((err5 + 0.01 * err3) * n)
+        scale = SAFETY / math.sqrt(math.sqrt(math.sqrt(err)))
+    # f(y_new) last: the step control above does not wait for it (nor it for them).
+    _RHS(y_new, p, K[12])
+    for i in range(n):
+        finite += K[12, i] * 0.0
+    if finite != 0.0:
+        return np.inf, 0.0
+    return err, scale
 
 
-def _dense_template(y_old, y_new, f_new, h, p, K, F, tmp):
+def _dense_template(y_old, y_new, h, p, K, F, tmp):
     """Coefficients ``F`` (7, n) of the interpolant on the step just accepted.
 
-    Three extra stages (rows 13–15 of the extended tableau) are evaluated only
-    for steps that need interpolation; ``F[0:3]`` make the interpolant match
-    ``y`` and ``f`` at both ends, ``F[3:7] = h D K``.
+    Three extra stages (14–16 of the extended tableau, into ``K[13:16]``) are
+    evaluated only for steps that need interpolation; ``F[0:3]`` make the
+    interpolant match ``y`` and ``f`` at both ends (``f(y_old) = K[0]``,
+    ``f(y_new) = K[12]``), ``F[3:7] = h D K``.
     """
-    n = y_old.size
-    _stages(y_old, h, p, K, tmp, N_STAGES + 1, N_STAGES_EXTENDED)
+    n = _dimension(y_old)
+    for i in range(n):
+        tmp[i] = y_old[i] + h * (T.A14_1 * K[0, i] + T.A14_7 * K[6, i] + T.A14_8 * K[7, i]
+                                 + T.A14_9 * K[8, i] + T.A14_10 * K[9, i] + T.A14_11 * K[10, i]
+                                 + T.A14_12 * K[11, i] + T.A14_13 * K[12, i])
+    _RHS(tmp, p, K[13])
+    for i in range(n):
+        tmp[i] = y_old[i] + h * (T.A15_1 * K[0, i] + T.A15_6 * K[5, i] + T.A15_7 * K[6, i]
+                                 + T.A15_8 * K[7, i] + T.A15_11 * K[10, i] + T.A15_12 * K[11, i]
+                                 + T.A15_13 * K[12, i] + T.A15_14 * K[13, i])
+    _RHS(tmp, p, K[14])
+    for i in range(n):
+        tmp[i] = y_old[i] + h * (T.A16_1 * K[0, i] + T.A16_6 * K[5, i] + T.A16_7 * K[6, i]
+                                 + T.A16_8 * K[7, i] + T.A16_9 * K[8, i] + T.A16_13 * K[12, i]
+                                 + T.A16_14 * K[13, i] + T.A16_15 * K[14, i])
+    _RHS(tmp, p, K[15])
     for i in range(n):
         dy = y_new[i] - y_old[i]
         F[0, i] = dy
         F[1, i] = h * K[0, i] - dy
-        F[2, i] = 2.0 * dy - h * (f_new[i] + K[0, i])
-        for r in range(INTERPOLATOR_POWER - 3):
-            acc = 0.0
-            for j in range(N_STAGES_EXTENDED):
-                acc += D[r, j] * K[j, i]
-            F[3 + r, i] = h * acc
+        F[2, i] = 2.0 * dy - h * (K[12, i] + K[0, i])
+        F[3, i] = h * (T.D4_1 * K[0, i] + T.D4_6 * K[5, i] + T.D4_7 * K[6, i] + T.D4_8 * K[7, i]
+                       + T.D4_9 * K[8, i] + T.D4_10 * K[9, i] + T.D4_11 * K[10, i]
+                       + T.D4_12 * K[11, i] + T.D4_13 * K[12, i] + T.D4_14 * K[13, i]
+                       + T.D4_15 * K[14, i] + T.D4_16 * K[15, i])
+        F[4, i] = h * (T.D5_1 * K[0, i] + T.D5_6 * K[5, i] + T.D5_7 * K[6, i] + T.D5_8 * K[7, i]
+                       + T.D5_9 * K[8, i] + T.D5_10 * K[9, i] + T.D5_11 * K[10, i]
+                       + T.D5_12 * K[11, i] + T.D5_13 * K[12, i] + T.D5_14 * K[13, i]
+                       + T.D5_15 * K[14, i] + T.D5_16 * K[15, i])
+        F[5, i] = h * (T.D6_1 * K[0, i] + T.D6_6 * K[5, i] + T.D6_7 * K[6, i] + T.D6_8 * K[7, i]
+                       + T.D6_9 * K[8, i] + T.D6_10 * K[9, i] + T.D6_11 * K[10, i]
+                       + T.D6_12 * K[11, i] + T.D6_13 * K[12, i] + T.D6_14 * K[13, i]
+                       + T.D6_15 * K[14, i] + T.D6_16 * K[15, i])
+        F[6, i] = h * (T.D7_1 * K[0, i] + T.D7_6 * K[5, i] + T.D7_7 * K[6, i] + T.D7_8 * K[7, i]
+                       + T.D7_9 * K[8, i] + T.D7_10 * K[9, i] + T.D7_11 * K[10, i]
+                       + T.D7_12 * K[11, i] + T.D7_13 * K[12, i] + T.D7_14 * K[13, i]
+                       + T.D7_15 * K[14, i] + T.D7_16 * K[15, i])
 
 
 def _initial_step_template(y0, f0, p, t_end, rtol, atol, y1, f1):
@@ -243,7 +377,7 @@ def _initial_step_template(y0, f0, p, t_end, rtol, atol, y1, f1):
     gives ``d2 = ‖(f(y0 + h0 f0) − f0)/sc‖/h0`` and
     ``h1 = (0.01/max(d1, d2))^(1/8)``; the step is ``min(100 h0, h1, t_end)``.
     """
-    n = y0.size
+    n = _dimension(y0)
     d0 = 0.0
     d1 = 0.0
     for i in range(n):
@@ -327,25 +461,30 @@ def _locate_template(use_section, sign, p, a, fa, b, fb, t_old, h, y_old, F, buf
 
 
 def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, save_order,
-                            section_direction, rtol, atol, max_steps,
-                            samples, saved, final_state, cross_time, cross_state):
+                            section_direction, rtol, atol, lipschitz, max_steps,
+                            samples, saved, final_state, cross_time, cross_state, work):
     """Integrate one trajectory over ``[0, t_end]``; fill its rows of the outputs.
 
     Returns ``(status, final_time, n_accepted, n_rejected, n_crossings)``.
     ``samples``/``saved``/``cross_*`` must arrive NaN-filled: entries after a stop
     are simply not written.
     """
-    n = x0.size
-    K = np.empty((N_STAGES_EXTENDED, n))
-    F = np.empty((INTERPOLATOR_POWER, n))
-    y = np.empty(n)
+    n = _dimension(x0)
+    # Views without reference counts (_borrowed) of the arguments and of the work
+    # array, all of which outlive this call; views of those views are uncounted too.
+    work = _borrowed(work)
+    K = work[:N_STAGES_EXTENDED]              # stage-major: row s is k_{s+1}
+    F = work[N_STAGES_EXTENDED:N_STAGES_EXTENDED + INTERPOLATOR_POWER]
+    r = N_STAGES_EXTENDED + INTERPOLATOR_POWER
+    y, y_new, tmp, y_stop, buf = work[r], work[r + 1], work[r + 2], work[r + 3], work[r + 4]
+    x_ref = work[r + 5]                       # where g was last evaluated
+    f = K[0]                                  # f(y): the first stage of every step
     _copy(x0, y)
-    y_new = np.empty(n)
-    f = np.empty(n)
-    f_new = np.empty(n)
-    tmp = np.empty(n)
-    y_stop = np.empty(n)
-    buf = np.empty(n)
+    p, atol, lipschitz = _borrowed(p), _borrowed(atol), _borrowed(lipschitz)
+    samples, saved, final_state = _borrowed(samples), _borrowed(saved), _borrowed(final_state)
+    cross_time, cross_state = _borrowed(cross_time), _borrowed(cross_state)
+    sample_time, save_time = _borrowed(sample_time), _borrowed(save_time)
+    save_order = _borrowed(save_order)
     n_samples = sample_time.size
     n_saved = save_time.size
     max_crossings = cross_time.size
@@ -358,10 +497,13 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
     _RHS(y, p, f)
     stop = not _all_finite(f)
     g_prev = -1.0
+    g_prev_known = True                        # g_prev is g(y), evaluated
     if _HAS_DIV:
         g_prev = _DIV(y, p)
         if not (g_prev <= 0.0):
             stop = True
+    g_ref = g_prev
+    _copy(y, x_ref)
     while i_sample < n_samples and sample_time[i_sample] <= 0.0:
         _copy(y, samples[i_sample])
         i_sample += 1
@@ -398,24 +540,16 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
                 t_new = t_end
             h = t_new - t
             h_abs = h
-            _step(y, f, h, p, K, y_new, f_new, tmp)
-            if _all_finite(y_new) and _all_finite(f_new):
-                err = _error_norm(K, h, y, y_new, rtol, atol)
-                nonfinite = not math.isfinite(err)
-            else:
-                err = np.inf
-                nonfinite = True
+            err, scale = _step(y, h, p, K, y_new, tmp, rtol, atol)
+            nonfinite = not math.isfinite(err)
             if err < 1.0:
-                if err == 0.0:
-                    factor = MAX_FACTOR
-                else:
-                    factor = min(MAX_FACTOR, SAFETY * err ** ERROR_EXPONENT)
+                factor = min(MAX_FACTOR, scale)
                 if rejected:
                     factor = min(1.0, factor)
                 h_abs *= factor
                 break
-            # A non-finite trial (err = inf) shrinks by MIN_FACTOR, as in rk.py.
-            h_abs *= max(MIN_FACTOR, SAFETY * err ** ERROR_EXPONENT)
+            # A non-finite trial (err = inf, scale = 0) shrinks by MIN_FACTOR, as in rk.py.
+            h_abs *= max(MIN_FACTOR, scale)
             rejected = True
             n_rej += 1
         if failed:
@@ -431,9 +565,16 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
         # evaluations of f) is needed; it is computed at most once per step.
         diverged = False
         g_new = -1.0
+        g_new_known = True
         if _HAS_DIV:
-            g_new = _DIV(y_new, p)
-            diverged = not (g_new <= 0.0)
+            if _HAS_LIPSCHITZ and _below_bound(y_new, x_ref, g_ref, lipschitz):
+                g_new_known = False
+            else:
+                g_new = _DIV(y_new, p)
+                diverged = not (g_new <= 0.0)
+                if _HAS_LIPSCHITZ:
+                    g_ref = g_new
+                    _copy(y_new, x_ref)
         crossing = False
         s_new = 0.0
         if _HAS_SEC:
@@ -442,10 +583,12 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
                         and _crosses(s_prev, s_new, section_direction))
         if (diverged or crossing or (i_sample < n_samples and sample_time[i_sample] < t_new)
                 or (i_save < n_saved and save_time[i_save] < t_new)):
-            _dense(y, y_new, f_new, h, p, K, F, tmp)
+            _dense(y, y_new, h, p, K, F, tmp)
 
         t_stop = t_new
         if diverged:
+            if not g_prev_known:
+                g_prev = _DIV(y, p)
             gb = g_new if g_new == g_new else np.inf
             t_stop = _locate(False, 1.0, p, t, g_prev, t_new, gb, t, h, y, F, buf)
             _dense_eval((t_stop - t) / h, y, F, y_stop)
@@ -487,29 +630,35 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
             return STATUS_DIVERGED, t_stop, n_acc, n_rej, n_cross
         t = t_new
         y, y_new = y_new, y
-        f, f_new = f_new, f
+        for i in range(n):                    # first same as last
+            K[0, i] = K[N_STAGES, i]
         g_prev = g_new
+        g_prev_known = g_new_known
 
     _copy(y, final_state)
     return STATUS_OK, t_end, n_acc, n_rej, n_cross
 
 
 def _driver_template(params, x0, order, t_end, transient, sample_time, save_time, save_order,
-                     section_direction, rtol, atol, max_steps, samples, saved, final_time,
+                     section_direction, rtol, atol, lipschitz, max_steps, samples, saved, final_time,
                      final_state, status, n_steps, n_rejected, cross_time, cross_state,
                      n_crossings):
     """All trajectories ``order[j]`` of a chunk, in parallel over ``j``.
 
     Numba's ``prange`` hands each thread one contiguous block of ``j``; ``order``
     interleaves the trajectories so that each block spans the whole chunk (costs
-    in a parameter sweep are correlated with the index).
+    in a parameter sweep are correlated with the index).  ``lipschitz`` holds the
+    weights of the bound on the divergence function's growth (read only by a driver
+    built with ``lipschitz``).  Each trajectory has a work array of its own
+    (``WORK_ROWS`` rows of ``n``), alive across its integration.
     """
     for j in prange(order.size):
         i = order[j]
+        work = np.empty((WORK_ROWS, _dimension(x0[i])))
         st, tf, na, nr, nc = _integrate_one(
             params[i], x0[i], t_end, transient, sample_time, save_time, save_order,
-            section_direction, rtol, atol, max_steps, samples[i], saved[i], final_state[i],
-            cross_time[i], cross_state[i])
+            section_direction, rtol, atol, lipschitz, max_steps, samples[i], saved[i],
+            final_state[i], cross_time[i], cross_state[i], work)
         status[i] = st
         final_time[i] = tf
         n_steps[i] = na
@@ -518,7 +667,9 @@ def _driver_template(params, x0, order, t_end, transient, sample_time, save_time
 
 
 _TEMPLATES = {
-    "_stages": _stages_template,
+    "_dimension": _dimension_template,
+    "_dense_eval": _dense_eval_template,
+    "_below_bound": _below_bound_template,
     "_step": _step_template,
     "_dense": _dense_template,
     "_initial_step": _initial_step_template,
@@ -526,6 +677,9 @@ _TEMPLATES = {
     "_locate": _locate_template,
     "_integrate_one": _integrate_one_template,
 }
+
+
+_INLINED = ("_dimension", "_dense_eval", "_below_bound", "_step", "_dense")
 
 
 @njit
@@ -639,7 +793,17 @@ def _kernel_code(functions) -> tuple[dict[Path, set[str]], list[str]] | None:
     return modules, texts
 
 
-def driver_key(rhs, divergence=None, section=None) -> str | None:
+def _dimension_constant(dimension) -> int:
+    """``dimension`` as the constant ``_N`` of a driver: an integer >= 1, or 0 for None."""
+    if dimension is None:
+        return 0
+    if isinstance(dimension, bool) or not isinstance(dimension, (int, np.integer)) or dimension < 1:
+        raise ValueError(f"dimension = {dimension!r}: must be None or an integer >= 1 "
+                         "(the number of states)")
+    return int(dimension)
+
+
+def driver_key(rhs, divergence=None, section=None, dimension=None, lipschitz=False) -> str | None:
     """SHA-256 (hex) of everything the compiled driver of one system depends on.
 
     That is: the source closure (:func:`dualspin.sources.source_digest`) of every
@@ -648,8 +812,9 @@ def driver_key(rhs, divergence=None, section=None) -> str | None:
     templates and helpers — so a change in any module those import (the parameter
     slots that :mod:`dualspin.model.parameters` fixes, say) counts; the bytecode of
     those functions and the values of the globals Numba freezes into them (slot
-    indices, the Butcher tableau); which events are watched; and the Python, NumPy,
-    Numba and llvmlite versions.  Comments, docstrings and formatting do not count.
+    indices, the Butcher tableau); which events are watched; the ``dimension`` the
+    driver is specialised to (None: any); and the Python, NumPy, Numba and llvmlite
+    versions.  Comments, docstrings and formatting do not count.
     None when no such key can be given (see :func:`_kernel_code`): the driver is then
     not cached on disk.
     """
@@ -661,7 +826,9 @@ def driver_key(rhs, divergence=None, section=None) -> str | None:
     modules, texts = code
     parts = [f"python {sys.version}", f"numpy {np.__version__}",
              f"numba {numba.__version__}", f"llvmlite {llvmlite.__version__}",
-             f"divergence {divergence is not None} section {section is not None}"]
+             f"divergence {divergence is not None} section {section is not None}",
+             f"dimension {_dimension_constant(dimension)}",
+             f"lipschitz {bool(lipschitz) and divergence is not None}"]
     try:
         for root in sorted(modules):
             names = sorted(modules[root])
@@ -672,9 +839,13 @@ def driver_key(rhs, divergence=None, section=None) -> str | None:
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
 
-def build_driver(rhs, divergence=None, section=None):
+def build_driver(rhs, divergence=None, section=None, dimension=None, lipschitz=False):
     """Compile (or load from Numba's on-disk cache) the batch driver for one system.
 
+    ``dimension`` is the number of states ``n`` the driver is built for: it enters
+    the machine code as a constant, so that every loop over the components has a
+    fixed trip count (unrolled and vectorised); the driver then accepts states of
+    that size only.  None builds a driver for any ``n``, read from the state.
     Returns ``(driver, disk_cached)``.  The compiled copy's qualified name carries
     :func:`driver_key`, so a driver is loaded from the cache only if nothing it
     depends on has changed since it was written, and every system has its own
@@ -684,17 +855,19 @@ def build_driver(rhs, divergence=None, section=None):
     div = _never_diverges if divergence is None else divergence
     sec = _no_section if section is None else section
     namespace = dict(globals())
+    n = _dimension_constant(dimension)
     namespace.update(_RHS=rhs, _DIV=div, _SEC=sec, _HAS_DIV=divergence is not None,
-                     _HAS_SEC=section is not None)
-    key = driver_key(rhs, divergence, section)
+                     _HAS_SEC=section is not None, _N=n,
+                     _HAS_LIPSCHITZ=bool(lipschitz) and divergence is not None)
+    key = driver_key(rhs, divergence, section, dimension, lipschitz)
     disk_cached = key is not None
     digest = key[:24] if key is not None else "uncached"
-    label = re.sub(r"\W", "_", getattr(rhs, "__name__", "rhs"))[:40]
+    label = re.sub(r"\W", "_", getattr(rhs, "__name__", "rhs"))[:40] + f"_n{n}"
     for name, template in _TEMPLATES.items():
         fn = types.FunctionType(template.__code__, namespace, name)
         fn.__qualname__ = f"{name}_{label}_{digest}"
         fn.__doc__ = template.__doc__
-        namespace[name] = njit(fn)
+        namespace[name] = njit(fn, inline="always" if name in _INLINED else "never")
     fn = types.FunctionType(_driver_template.__code__, namespace, "_driver")
     fn.__qualname__ = f"dop853_batch_{label}_{digest}"
     fn.__doc__ = _driver_template.__doc__

@@ -125,12 +125,22 @@ class CompiledSystem:
     divergence:
         Optional ``@njit`` function ``g(x, p) -> float``; the trajectory has
         diverged once ``g > 0``.
+    divergence_lipschitz:
+        Optional bound on how fast ``g`` changes with the state: ``n`` weights
+        ``w_i ≥ 0`` [unit of g per state unit] such that
+        ``|g(x) − g(x′)| ≤ ‖w∘(x − x′)‖₂`` for all states (``w_i = 0`` where ``g``
+        does not depend on ``x_i``).  With it the integrator evaluates ``g`` only
+        where the bound cannot show ``g ≤ 0``: after an evaluation ``g(x_ref)``, not
+        again while ``‖w∘(x − x_ref)‖₂ ≤ −g(x_ref)`` (less a millionth), so that far from the
+        bound the check costs a distance instead of ``g``.  The results are those
+        of evaluating ``g`` at every step.  None: ``g`` at every step.
     """
 
     rhs: Any
     state_names: tuple[str, ...]
     parameter_names: tuple[str, ...]
     divergence: Any = None
+    divergence_lipschitz: Any = None
 
     def __post_init__(self):
         # Accept lists for the names but store tuples: the system is hashable.
@@ -142,6 +152,10 @@ class CompiledSystem:
         _require_njit("rhs", self.rhs, "rhs(x, p, out) -> None")
         if self.divergence is not None:
             _require_njit("divergence", self.divergence, "g(x, p) -> float")
+        if self.divergence_lipschitz is not None:
+            object.__setattr__(self, "divergence_lipschitz",
+                               _lipschitz(self.divergence_lipschitz, self.state_names,
+                                          self.divergence))
 
     @property
     def dimension(self) -> int:
@@ -225,7 +239,8 @@ class BatchSolution:
         return self.status != STATUS_OK
 
 
-# One compiled driver per (rhs, divergence, section) and process.  The lock also
+# One compiled driver per (rhs, divergence, section, dimension, Lipschitz bound or not)
+# and process.  The lock also
 # serialises the parallel launches: Numba's default threading layer does not
 # support launches from several Python threads at once.
 _DRIVERS: dict[tuple, Any] = {}
@@ -310,10 +325,12 @@ def _driver_label(system: CompiledSystem, section) -> str:
 
 
 def _driver_for(system: CompiledSystem, section):
-    key = (system.rhs, system.divergence, section)
+    lipschitz = system.divergence_lipschitz is not None
+    key = (system.rhs, system.divergence, section, system.dimension, lipschitz)
     with _LOCK:
         if key not in _DRIVERS:
-            driver, disk_cached = _dop853.build_driver(system.rhs, system.divergence, section)
+            driver, disk_cached = _dop853.build_driver(system.rhs, system.divergence, section,
+                                                       system.dimension, lipschitz)
             _DRIVERS[key] = driver
             _WATCHED[key] = _WatchedDriver(driver, _driver_label(system, section), disk_cached)
         return _WATCHED[key]
@@ -424,6 +441,8 @@ def integrate_batch(system: CompiledSystem, params, x0, t_end: float, *,
     crossing_state = np.full((N, C, n), np.nan)
     n_crossings = np.zeros(N, dtype=np.int64)
 
+    lipschitz = np.ascontiguousarray(system.divergence_lipschitz if
+                                     system.divergence_lipschitz is not None else np.zeros(n))
     if N:
         driver = _driver_for(system, section)
         threads = numba.get_num_threads()
@@ -438,7 +457,7 @@ def integrate_batch(system: CompiledSystem, params, x0, t_end: float, *,
             with _LOCK:
                 driver(params[rows], x0[rows], order.astype(np.int64), t_end, transient,
                        sample_time, save_sorted, save_order, section_direction, rtol, atol,
-                       max_steps, samples[rows], saved[rows], final_time[rows],
+                       lipschitz, max_steps, samples[rows], saved[rows], final_time[rows],
                        final_state[rows], status[rows], n_steps[rows], n_rejected[rows],
                        crossing_time[rows], crossing_state[rows], n_crossings[rows])
             if progress is not None:
@@ -466,6 +485,22 @@ def _require_njit(label: str, function, signature: str) -> None:
     if not isinstance(function, Dispatcher):
         raise ValueError(f"{label} must be a numba @njit function {signature}, got "
                          f"{function!r}")
+
+
+def _lipschitz(weights, state_names: tuple[str, ...], divergence) -> tuple[float, ...]:
+    """``divergence_lipschitz`` as a tuple of ``n`` finite weights ``≥ 0``, validated."""
+    n = len(state_names)
+    if divergence is None:
+        raise ValueError(f"divergence_lipschitz = {weights!r} but no divergence is given: it "
+                         "bounds the divergence function g")
+    try:
+        arr = np.array(weights, dtype=np.float64)
+    except (TypeError, ValueError):
+        arr = np.array([np.nan])
+    if arr.shape != (n,) or not np.all(np.isfinite(arr)) or not np.all(arr >= 0.0):
+        raise ValueError(f"divergence_lipschitz = {weights!r}: must be {n} finite numbers >= 0, "
+                         f"one per state ({', '.join(state_names)})")
+    return tuple(float(w) for w in arr)
 
 
 def _number(label: str, value, ok: Callable[[float], bool], requirement: str) -> float:

@@ -89,10 +89,17 @@ def rocket_compiled_system() -> CompiledSystem:
     """The angular-motion ODE as a compiled system for batched integration.
 
     Its parameter vectors come from :func:`dualspin.model.compiled.parameter_vector`;
-    the divergence bound travels inside them.
+    the divergence bound travels inside them.  The divergence function, the total angle
+    of attack δ = arccos(cos δ1 cos δ2) less the bound, changes by at most the distance
+    the angles (δ1, δ2) move: δ is the angle between the unit vectors (1, 0, 0) and
+    u = (cos δ1 cos δ2, sin δ1 cos δ2, sin δ2), and u moves by
+    √(cos²δ2 dδ1² + dδ2²) ≤ |d(δ1, δ2)|.  Hence the weights (1, 1, 0, 0) of
+    ``divergence_lipschitz``, which let the integrator skip evaluating it far from the
+    bound.
     """
     return CompiledSystem(rhs=rocket_rhs_compiled, state_names=STATE_NAMES,
-                          parameter_names=PARAMETER_NAMES, divergence=rocket_divergence_compiled)
+                          parameter_names=PARAMETER_NAMES, divergence=rocket_divergence_compiled,
+                          divergence_lipschitz=(1.0, 1.0, 0.0, 0.0))
 
 
 def case_parameters(slice_: dict, fixed: dict | None = None) -> RocketParameters:
