@@ -32,7 +32,10 @@ sequence itself is never clipped to them (only to ``t_end``).
 Stop events
 -----------
 * ``divergence(x, p) > 0`` (or non-finite): the first root of ``g`` along the
-  dense output of that step, to ``1e-12`` relative in time; status 1.
+  dense output of that step, to ``1e-12`` relative in time; status 1.  ``g`` is
+  watched at the end of every accepted step; a system that bounds its growth
+  (``CompiledSystem.divergence_lipschitz``) has it evaluated only where that bound
+  cannot show ``g ≤ 0``, with the same results.
 * The state (or ``f``) becomes non-finite: trial steps are rejected and shrunk
   as in SciPy; when the step underflows this way the trajectory is divergent at
   the last accepted, finite step; status 1.
@@ -57,8 +60,9 @@ Times are in seconds (the time unit of the right-hand side).  ``N`` trajectories
 
 Compilation
 -----------
-The driver is specialised to the system's functions (they are inlined) and
-compiled at the first call for that system; it is then kept for the process and
+The driver is specialised to the system's functions (they are called directly) and
+to its dimension ``n`` (every loop over the components has a constant trip count),
+and compiled at the first call for that system; it is then kept for the process and
 written to Numba's on-disk cache, so a new process loads it instead of
 compiling.  The cache entry is named by a digest of everything the driver is
 built from — the source closures of the modules defining the system's functions
