@@ -8,6 +8,7 @@ against the engine and SciPy run in this process.
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import re
 import subprocess
@@ -25,6 +26,18 @@ from dualspin.studies.common import rocket_compiled_system
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "benchmarks" / "bench_integrators.py"
+
+
+def _accuracy() -> float:
+    """The benchmark's accuracy criterion, read from its workload module [rad, rad/s]."""
+    spec = importlib.util.spec_from_file_location("bench_workload", ROOT / "benchmarks" / "workload.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module       # its dataclasses look their module up there
+    try:
+        spec.loader.exec_module(module)
+    finally:
+        del sys.modules[spec.name]
+    return module.ACCURACY
 PEERS = ("numbalsoda", "jax", "diffrax")
 N = 4
 
@@ -73,7 +86,7 @@ def test_cheapest_path_reports_engine_and_skips_missing_peers(tmp_path, config):
     error, compared = float(row[-3]), int(row[-2])
     assert compared == N
     assert abs(error - expected) <= 0.01 * expected + 1e-14, (error, expected)
-    assert row[-1] == ("yes" if error <= 2.2e-10 else "no")
+    assert row[-1] == ("yes" if error <= _accuracy() else "no")
     assert _row(out, "engine-2t") is not None or "engine-2t: skipped" in out
 
     # The evaluation count is the method's 12 per step attempt plus 2, from the engine's counts.
