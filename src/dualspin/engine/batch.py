@@ -259,8 +259,8 @@ _LOCK = threading.RLock()
 log = logging.getLogger(__name__)
 
 #: Wall time [s] announced for compiling one driver.  Measured on a 2-core machine:
-#: 6–7 s for the rocket with or without a Poincaré section when the machine is idle,
-#: 10–23 s when two workflow jobs compile at once on a loaded one.
+#: 7.5 s for the rocket, 8.1 s with a Poincaré section, 8.8 s for its variational
+#: equations when the machine is idle; about 11.5 s each when two compile side by side.
 COMPILE_SECONDS = 15.0
 
 
