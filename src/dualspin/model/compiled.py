@@ -68,23 +68,37 @@ def _total_angle(c1, s1, c2, s2):
     return math.atan2(math.sqrt(s1 * s1 + c1 * c1 * s2 * s2), c1 * c2)
 
 
+@njit(inline="always")
+def _shared_terms(x, p):
+    """The quantities of eq. 17 that the right-hand side and its Jacobian both use.
+
+    Inlined into both (``inline="always"``): returned as a tuple from a separate
+    function, they cost a third more per evaluation.
+
+    Returns ``(c1, s1, c2, s2, t2, ωη, ωζ, w_y2, w_z2, u, v_r, q, K, P, v_rx, v_ry, v_rz,
+    δ)``: ``c_i, s_i = cos δi, sin δi``, ``t2 = tan δ2``; the rates [rad/s]; the wind
+    components [m/s]; ``u = V − w_x2`` and the airspeed ``v_r`` [m/s]; ``q = ρπd²/8``
+    [kg/m]; ``K = q l/A`` [m⁻²] (``K v_r²`` in s⁻²); the spin coupling
+    ``P = (C ω_A + C_fw)/A`` [rad/s]; the air-relative velocity ``(v_rx, v_ry, v_rz)``
+    in the body frame [m/s]; the total angle of attack ``δ`` [rad].
+    """
+    c1, s1 = math.cos(x[0]), math.sin(x[0])
+    c2, s2 = math.cos(x[1]), math.sin(x[1])
+    wy2, wz2 = p[_WY], p[_WZ]
+    u = p[_SPEED] - p[_WX]
+    q = p[_RHO] * math.pi * p[_DIAM] ** 2 / 8.0
+    return (c1, s1, c2, s2, s2 / c2, x[2], x[3], wy2, wz2, u,
+            math.sqrt(u * u + wy2 * wy2 + wz2 * wz2), q, q * p[_LEN] / p[_A],
+            (p[_CA] * p[_SPIN] + p[_CFW]) / p[_A],
+            u * c1 * c2 - wy2 * s1 * c2 - wz2 * s2, -u * s1 - wy2 * c1,
+            -u * c1 * s2 + wy2 * s1 * s2 - wz2 * c2, _total_angle(c1, s1, c2, s2))
+
+
 @njit
 def rocket_rhs_compiled(x, p, out):
     """Write ``dx/dt`` of the state ``x = (δ1, δ2, ωη, ωζ)`` into ``out`` (eq. 17)."""
-    c1, s1 = math.cos(x[0]), math.sin(x[0])
-    c2, s2 = math.cos(x[1]), math.sin(x[1])
-    t2 = s2 / c2
-    we, wz = x[2], x[3]
-    wy2, wz2 = p[_WY], p[_WZ]
-    u = p[_SPEED] - p[_WX]
-    vr = math.sqrt(u * u + wy2 * wy2 + wz2 * wz2)
-    q = p[_RHO] * math.pi * p[_DIAM] ** 2 / 8.0
-    K = q * p[_LEN] / p[_A]
-    P = (p[_CA] * p[_SPIN] + p[_CFW]) / p[_A]
-    vrx = u * c1 * c2 - wy2 * s1 * c2 - wz2 * s2
-    vry = -u * s1 - wy2 * c1
-    vrz = -u * c1 * s2 + wy2 * s1 * s2 - wz2 * c2
-    delta = _total_angle(c1, s1, c2, s2)
+    (c1, s1, c2, s2, t2, we, wz, wy2, wz2, u, vr, q, K, P, vrx, vry, vrz,
+     delta) = _shared_terms(x, p)
     mz = p[_MZ0] + p[_MZ2] * delta * delta
     mzz = p[_MZZ0] + p[_MZZ2] * delta * delta
     if p[_AXIAL] != 0.0:
@@ -120,20 +134,8 @@ def rocket_jacobian_compiled(x, p, out):
     ``∂ω_η'/∂ω_η = −K L v_r m_zz``, ``∂ω_η'/∂ω_ζ = −P + 2 ω_ζ t2``,
     ``∂ω_ζ'/∂ω_η = P − ω_ζ t2``, ``∂ω_ζ'/∂ω_ζ = −K L v_r m_zz − ω_η t2``.
     """
-    c1, s1 = math.cos(x[0]), math.sin(x[0])
-    c2, s2 = math.cos(x[1]), math.sin(x[1])
-    t2 = s2 / c2
-    we, wz = x[2], x[3]
-    wy2, wz2 = p[_WY], p[_WZ]
-    u = p[_SPEED] - p[_WX]
-    vr = math.sqrt(u * u + wy2 * wy2 + wz2 * wz2)
-    q = p[_RHO] * math.pi * p[_DIAM] ** 2 / 8.0
-    K = q * p[_LEN] / p[_A]
-    P = (p[_CA] * p[_SPIN] + p[_CFW]) / p[_A]
-    vry = -u * s1 - wy2 * c1
-    vrz = -u * c1 * s2 + wy2 * s1 * s2 - wz2 * c2
-    vrx = u * c1 * c2 - wy2 * s1 * c2 - wz2 * s2
-    delta = _total_angle(c1, s1, c2, s2)
+    (c1, s1, c2, s2, t2, we, wz, wy2, wz2, u, vr, q, K, P, vrx, vry, vrz,
+     delta) = _shared_terms(x, p)
     delta_over_sin = delta / math.sin(delta) if delta != 0.0 else 1.0
     mz3, mzz3 = p[_MZ2], p[_MZZ2]
     mz = p[_MZ0] + mz3 * delta * delta
