@@ -50,11 +50,12 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 import signal
 import sys
 import time
 
-from . import __version__, console
+from . import __version__, console, jobserver
 
 # The command line is built and parsed before anything heavy is imported: each command
 # imports what it needs (NumPy and the configuration in main, the studies, xarray,
@@ -496,6 +497,13 @@ def main(argv: list[str] | None = None) -> int:
     standard error or, with ``--log``, in the log file (exit status 1).
     """
     start = time.perf_counter()
+    if argv is None and os.environ.get(jobserver.SOCKET_ENV):
+        # A job of a workflow run with a job server: run in a forked copy of it.
+        status = jobserver.delegate(sys.argv[1:])
+        if status is not None:
+            if status:
+                raise SystemExit(status)
+            return EXIT_OK
     args = build_parser().parse_args(argv)
     args.start = start
     args.progress_bar = _progress_bar_wanted(args)

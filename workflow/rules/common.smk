@@ -12,6 +12,7 @@ from snakemake.utils import update_config
 
 from dualspin import config as dualspin_config
 from dualspin import cost as dualspin_cost
+from dualspin import jobserver as dualspin_jobserver
 from dualspin.figures import FIGURES
 from dualspin.io import atomic_path, code_version
 from dualspin.studies import STUDY_FUNCTIONS
@@ -274,3 +275,36 @@ def final_outputs():
         out += multiext(f"reports/figures/{name}", ".png", ".svg")
     out.append("reports/report.html")
     return out
+
+
+# -- the job server ---------------------------------------------------------------------
+# A run on this machine starts a dualspin.jobserver for its jobs: each `dualspin` command
+# then runs in a forked copy of one process that has imported the package once, instead
+# of importing xarray, SciPy, Numba and Matplotlib itself (about 0.8 s of CPU per job).
+# Every job is still its own process with its own output, log and exit status. Not with
+# a cluster executor (the jobs run elsewhere), nor with DUALSPIN_NO_JOB_SERVER=1 set.
+JOB_SERVER_LOG = "results/logs/jobserver.log"
+_job_server = []
+
+
+def start_job_server():
+    if workflow.local_exec and not os.environ.get("DUALSPIN_NO_JOB_SERVER"):
+        Path(JOB_SERVER_LOG).parent.mkdir(parents=True, exist_ok=True)
+        _job_server.append(dualspin_jobserver.start(JOB_SERVER_LOG))
+
+
+def stop_job_server():
+    while _job_server:
+        dualspin_jobserver.stop(_job_server.pop())
+
+
+onstart:
+    start_job_server()
+
+
+onsuccess:
+    stop_job_server()
+
+
+onerror:
+    stop_job_server()
