@@ -212,7 +212,8 @@ def test_repository_configs_pass_the_budget_with_margin(path, schema_path):
 
 
 def test_estimate_bounds_what_the_studies_integrate(schema_path, monkeypatch):
-    """The trajectories and simulated time counted are at least what the studies run."""
+    """The trajectories and simulated time counted are at least what the studies run,
+    as a study job runs them by default: on one thread."""
     from conftest import ROOT
 
     from dualspin import cost
@@ -230,6 +231,7 @@ def test_estimate_bounds_what_the_studies_integrate(schema_path, monkeypatch):
 
     for module in (sequences, thresholds):
         monkeypatch.setattr(module, "integrate_batch", counting)
+    monkeypatch.setattr(thresholds.numba, "get_num_threads", lambda: 1)
     for study in ("projection_sequence", "threshold"):
         for case in c["studies"][study]["cases"]:
             runs.clear()

@@ -96,7 +96,8 @@ def test_the_cost_estimate_reads_the_studies_settings_without_importing_them():
     import inspect
 
     from dualspin.engine.sequences import projection_sequence
-    from dualspin.engine.thresholds import converged_critical_values, critical_values
+    from dualspin.engine.thresholds import (converged_critical_values, critical_values,
+                                            probes_per_round)
     from dualspin.model.compiled import PARAMETER_NAMES
     from dualspin.studies import critical, hopf, sequence
 
@@ -105,10 +106,12 @@ def test_the_cost_estimate_reads_the_studies_settings_without_importing_them():
 
     assert out["result"] == [default(projection_sequence, "points_per_round"),
                              default(projection_sequence, "max_points"),
-                             default(converged_critical_values, "points"),
+                             probes_per_round(1, threads=1),
                              default(converged_critical_values, "factor"),
-                             default(critical_values, "points"), critical.THRESHOLD_TOLERANCE,
+                             probes_per_round(1, threads=1), critical.THRESHOLD_TOLERANCE,
                              hopf.LONG_DT, hopf.PORTRAIT_DT, sequence.MAX_CROSSINGS]
+    assert default(converged_critical_values, "points") is None      # probes_per_round
+    assert default(critical_values, "points") is None
     from dualspin import cost
 
     assert cost._M == len(PARAMETER_NAMES)

@@ -11,7 +11,8 @@ from numba import njit
 
 from dualspin.engine.batch import CompiledSystem
 from dualspin.engine.sequences import DIVERGED, FAILED, OSCILLATING, SETTLED, projection_sequence
-from dualspin.engine.thresholds import converged_critical_values, critical_values
+from dualspin.engine.thresholds import (converged_critical_values, critical_values,
+                                        probes_per_round)
 
 
 @njit
@@ -53,6 +54,22 @@ def test_critical_value_of_exponential_growth_matches_closed_form():
     assert np.all(res.lower <= exact + 1e-12) and np.all(exact <= res.upper + 1e-12)
     assert np.all(res.upper - res.lower <= 1e-7 * (1 + 1e-9))
     assert np.all(res.divergent_side > res.bounded_side)
+
+
+def test_default_probes_match_the_threads_and_bisection_does_least_work():
+    assert [probes_per_round(k, threads=1) for k in (1, 2, 16)] == [1, 1, 1]
+    assert [probes_per_round(k, threads=2) for k in (1, 2, 3)] == [2, 1, 1]
+    assert probes_per_round(3, threads=8) == 3
+    bound, x0, T = 100.0, np.array([1.0]), 3.0
+    exact = math.log(bound) / T
+    runs = {}
+    for points in (1, 7):
+        res = critical_values(GROWTH, np.array([0.0, bound]), "mu", -1.0, 5.0, x0, T,
+                              tolerance=1e-7, points=points)
+        assert res.lower[0] <= exact <= res.upper[0] and res.upper[0] - res.lower[0] <= 1e-7
+        runs[points] = res.evaluations
+    # log2(6e7) = 25.8 rounds of one run against log8(6e7) = 8.6 rounds of seven
+    assert runs[1] == 2 + 26 and runs[7] == 2 + 9 * 7
 
 
 def test_threshold_with_the_divergent_side_below_is_found_too():
@@ -255,8 +272,10 @@ def test_a_failed_probe_the_bisection_needs_stops_it_with_nan_and_the_reason():
 
 def test_a_failed_probe_beyond_the_first_divergent_one_is_not_needed():
     # The failing band [3, 5] lies inside the divergent side: the threshold e² stands.
+    # Seven probes a round, so that some land in the band beyond the first divergent one.
     res = critical_values(FAST_BAND, np.array([0.0, 0.0, 3.0, 2000.0]), "bound", 1.0, 20.0,
-                          np.array([1.0, 1.0, 0.0]), 2.0, tolerance=1e-6, max_steps=400)
+                          np.array([1.0, 1.0, 0.0]), 2.0, tolerance=1e-6, max_steps=400,
+                          points=7)
     assert (res.probe_status == 2).any()
     assert res.bracketed[0] and not res.failed[0] and res.reason[0] == ""
     assert res.lower[0] <= math.exp(2.0) <= res.upper[0]

@@ -28,9 +28,11 @@ up.
 The counts are upper bounds on what the studies do, under these assumptions:
 no trajectory stops early (divergent ones do, and cost less); the threshold ladder
 runs every rung up to ``max_end_time`` and the 16 sign patterns run at the last
-rung; a projection sequence refines at most :data:`SEQUENCE_CLASS_CHANGES` class
-changes, each through every refinement round from ``sweep.step`` down to
-``sweep.refine`` (the engine caps a sequence at ``max_points`` values in all).
+rung, bisecting as a job of one thread does (the workflow's default: with more
+threads a round runs more probes side by side, more trajectories in no more time);
+a projection sequence refines at most :data:`SEQUENCE_CLASS_CHANGES` class changes,
+each through every refinement round from ``sweep.step`` down to ``sweep.refine``
+(the engine caps a sequence at ``max_points`` values in all).
 
 :func:`estimate` gives the table; :func:`budget_errors` compares it with the
 ``budget`` block of the configuration (defaults in the schema), which
@@ -125,10 +127,12 @@ def _literal(module: str, name: str, function: str | None = None):
 #: Values inserted per bracket and round, and the cap on values, of a sequence.
 POINTS_PER_ROUND = _literal("dualspin.engine.sequences", "points_per_round", "projection_sequence")
 MAX_POINTS = _literal("dualspin.engine.sequences", "max_points", "projection_sequence")
-#: Interior points per bisection round and the end-time factor of the threshold ladder.
-BISECTION_POINTS = _literal("dualspin.engine.thresholds", "points", "converged_critical_values")
+#: Interior points per bisection round, as on one thread (the engine's default,
+#: ``engine.thresholds.probes_per_round``, is then 1: bisection; with more threads a round
+#: runs more probes side by side in no more wall time, so 1 bounds the time), and the
+#: end-time factor of the threshold ladder.
+BISECTION_POINTS = CRITICAL_POINTS = 1
 LADDER_FACTOR = _literal("dualspin.engine.thresholds", "factor", "converged_critical_values")
-CRITICAL_POINTS = _literal("dualspin.engine.thresholds", "points", "critical_values")
 #: The studies' own settings: the threshold tolerance of the critical trajectory (a
 #: fraction of m_z2), the sample steps of the Hopf study [s], the crossings a sequence keeps.
 THRESHOLD_TOLERANCE = _literal("dualspin.studies.critical", "THRESHOLD_TOLERANCE")

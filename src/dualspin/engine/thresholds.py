@@ -9,6 +9,16 @@ the width shrinks by ``points + 1`` per round (bisection is ``points = 1``).  Th
 critical value is reported as its final bracket, never as a single number read off
 a plot.
 
+Probes per round
+----------------
+Closing a bracket of width W to the tolerance τ takes ``log(W/τ) / log(points + 1)``
+rounds of ``points`` runs each, so ``points / log(points + 1)`` runs per factor e of
+width: bisection (``points = 1``) does the least work, 1.44 runs against 3.37 for
+``points = 7``.  More probes per round only pay where a round would otherwise leave
+threads idle: by default (``points=None``) a round has as many runs as the batched
+integrator has threads, ``points = ceil(threads / K)`` for K problems, and a
+single-threaded job of one problem bisects.
+
 Solver failures
 ---------------
 A run whose solver fails (step size underflow with a finite state, or ``max_steps``
@@ -41,13 +51,15 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable
 
+import numba
 import numpy as np
 
 from .batch import CompiledSystem, integrate_batch
 from .outcomes import (DEFAULT_MAX_STEPS, DIVERGED, FAILED, REACHED_END, failure_causes,
                        failure_reason)
 
-__all__ = ["ThresholdBracket", "ThresholdLadder", "critical_values", "converged_critical_values"]
+__all__ = ["ThresholdBracket", "ThresholdLadder", "critical_values", "converged_critical_values",
+           "probes_per_round"]
 
 
 @dataclass(frozen=True)
@@ -150,8 +162,18 @@ class _Runs:
         return rows.astype(np.int64), vals.astype(float), status.astype(np.int8), t
 
 
+def probes_per_round(problems: int, threads: int | None = None) -> int:
+    """Interior values per bracket and round that keep ``threads`` threads (default: the
+    batched integrator's, :func:`numba.get_num_threads`) busy with ``problems`` brackets:
+    ``ceil(threads / problems)``, at least 1."""
+    if threads is None:
+        threads = numba.get_num_threads()
+    return max(1, -(-int(threads) // max(1, int(problems))))
+
+
 def critical_values(system: CompiledSystem, params, parameter: str, lower, upper, x0,
-                    t_end: float, *, tolerance, points: int = 7, rtol: float = 1e-10,
+                    t_end: float, *, tolerance, points: int | None = None,
+                    rtol: float = 1e-10,
                     atol: float = 1e-12, max_rounds: int = 200,
                     max_steps: int = DEFAULT_MAX_STEPS,
                     progress: Callable[[str], None] | None = None) -> ThresholdBracket:
@@ -164,6 +186,8 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
     integrator's divergence stop fires, bounded when it reaches ``t_end``; a solver
     failure (step size underflow, ``max_steps`` step attempts per run) is neither, and
     a problem whose search needs a failed run is NaN with the reason (module notes).
+    ``points`` interior values per open bracket and round; by default as many runs per
+    round as the integrator has threads, at least one per problem (module notes).
     """
     index = system.parameter_index(parameter)
     params = np.atleast_2d(np.asarray(params, dtype=float))
@@ -178,6 +202,8 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
         raise ValueError(f"upper = {hi[bad]!r} must be > lower = {lo[bad]!r} (problem {bad})")
     if np.any(tol <= 0):
         raise ValueError(f"tolerance must be > 0, got {tol.tolist()}")
+    if points is None:
+        points = probes_per_round(k)
     if points < 1:
         raise ValueError(f"points = {points!r}: must be an integer >= 1")
 
@@ -252,7 +278,7 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
 
 def converged_critical_values(system: CompiledSystem, params, parameter: str, lower, upper, x0,
                               *, end_time: float, max_end_time: float, convergence: float,
-                              tolerance, factor: float = 2.0, points: int = 7,
+                              tolerance, factor: float = 2.0, points: int | None = None,
                               rtol: float = 1e-10, atol: float = 1e-12,
                               max_steps: int = DEFAULT_MAX_STEPS,
                               progress: Callable[[str], None] | None = None) -> ThresholdLadder:
