@@ -52,9 +52,9 @@ def _dualspin(*args, env=None, **kwargs) -> subprocess.CompletedProcess:
                           text=True, timeout=300, env=env, **kwargs)
 
 
-def _eigenvalues(out: Path, env) -> subprocess.CompletedProcess:
+def _eigenvalues(out: Path, env, cwd=None) -> subprocess.CompletedProcess:
     return _dualspin("run", "eigenvalues", "fp2_wy40", "--config", TINY, "--out", out,
-                     "--log", out.with_suffix(".log"), env=env)
+                     "--log", out.with_suffix(".log"), env=env, cwd=cwd)
 
 
 def _alone() -> dict[str, str]:
@@ -68,7 +68,12 @@ def _job_env(**extra) -> dict[str, str]:
 
 def test_a_command_run_by_the_server_writes_what_it_writes_alone(server, tmp_path):
     _, _, log = server
-    served = _eigenvalues(tmp_path / "served.nc", _job_env())
+    umask = os.umask(0o027)            # the job's umask and working directory: the command's
+    try:
+        served = _eigenvalues(Path("served.nc"), _job_env(), cwd=tmp_path)
+    finally:
+        os.umask(umask)
+    assert (tmp_path / "served.nc").stat().st_mode & 0o777 == 0o640
     alone = _eigenvalues(tmp_path / "alone.nc", _alone())
     assert served.returncode == alone.returncode == 0, served.stderr + alone.stderr
     assert served.stdout.split(" in ")[0] == alone.stdout.split(" in ")[0]   # the result line

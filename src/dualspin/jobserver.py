@@ -26,9 +26,12 @@ What makes the fork safe and the result the same as a fresh process:
   own process.  ``NUMBA_NUM_THREADS`` (the size of a job's pool, which the workflow
   sets per job) is applied in the child with :func:`numba.set_num_threads`, up to the
   server's own maximum (the number of cores unless the server was given fewer);
+* the child runs in the command's working directory, environment (``TZ`` and
+  ``TMPDIR`` included) and umask, with its standard streams;
 * a termination signal sent to the command is passed on to the child, which removes
   the file it was writing and exits with 128 + the signal number, as the command
-  would;
+  would; the server runs in a session of its own, so a Ctrl-C at the terminal reaches
+  the child through its command only;
 * the server exits when the workflow run that started it ends (:func:`stop`), when that
   process is gone, or after :data:`IDLE_SECONDS` without a request; its children then
   receive SIGTERM.
@@ -99,8 +102,10 @@ def delegate(argv: list[str]) -> int | None:
     try:
         sock.settimeout(CONNECT_TIMEOUT)
         sock.connect(path)
+        mask = os.umask(0o022)
+        os.umask(mask)
         request = json.dumps({"argv": list(argv), "cwd": os.getcwd(), "env": dict(os.environ),
-                              "package": _package_dir()}).encode()
+                              "umask": mask, "package": _package_dir()}).encode()
         socket.send_fds(sock, [_HEADER.pack(len(request)), request], [0, 1, 2])
         reader = sock.makefile("r", encoding="utf-8")
         first = json.loads(reader.readline() or "{}")
@@ -146,6 +151,8 @@ def start(log_path: str | os.PathLike | None = None):
 
     The server's socket is in a new private directory under the system's temporary
     directory; ``log_path`` (default: none) receives the server's own messages.  The
+    server runs in a session of its own, so that a Ctrl-C at the terminal reaches each
+    job once, through its command, and not a second time directly.  The
     jobs this process starts afterwards inherit the variable.  Returns at once: the
     server imports for a second or two before it listens, and the commands started
     meanwhile run in their own processes.
@@ -161,6 +168,7 @@ def start(log_path: str | os.PathLike | None = None):
             [sys.executable, "-m", "dualspin.jobserver", "--socket", path,
              "--parent", str(os.getpid())],
             stdin=subprocess.DEVNULL, stdout=out, stderr=subprocess.STDOUT if log_path else out,
+            start_new_session=True,
             env={**{k: v for k, v in os.environ.items() if k != SOCKET_ENV},
                  **dict.fromkeys(POOL_VARIABLES, "1")})
     finally:
@@ -253,8 +261,13 @@ def _run_child(request: dict, fds: list[int]) -> int:
         if fd > 2:
             os.close(fd)
     os.chdir(request["cwd"])
+    os.umask(int(request.get("umask", 0o022)))
     os.environ.clear()
     os.environ.update({k: v for k, v in request["env"].items() if k != SOCKET_ENV})
+    time.tzset()                        # TZ, and the temporary directory (TMPDIR), as theirs
+    import tempfile
+
+    tempfile.tempdir = None
     threads = os.environ.get("NUMBA_NUM_THREADS")
     if threads:
         import numba
