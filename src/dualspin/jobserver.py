@@ -1,5 +1,5 @@
-"""Layer 5: a job server that runs each ``dualspin`` command of a workflow run in a
-forked copy of one process that has already imported the package.
+"""Layer 5, under the command line: a job server that runs each ``dualspin`` command of a
+workflow run in a forked copy of one process that has already imported the package.
 
 A study job of the workflow computes for a few tenths of a second, and its process
 spends about as long again importing xarray, pandas, SciPy, Numba and, for a figure,
@@ -72,6 +72,10 @@ POOL_VARIABLES = ("OMP_NUM_THREADS", "GOTO_NUM_THREADS", "OPENBLAS_NUM_THREADS",
 
 #: Variables of those prefixes that a child applies itself, or that do not matter.
 CHILD_VARIABLES = ("NUMBA_NUM_THREADS", SOCKET_ENV)
+
+#: What a child runs with the command's arguments: the command line's entry point, named
+#: rather than imported (the command line imports this module to hand its work over).
+COMMAND_ENTRY = "dualspin.cli:main"
 
 #: The server exits after this long without a request [s].
 IDLE_SECONDS = 3600.0
@@ -207,7 +211,7 @@ def stop(process, timeout: float = 10.0) -> None:
 def preload() -> None:
     """Import what the commands import: every study, kernel, figure and table module,
     the report, the reproduction table and the configuration, without computing."""
-    from . import cli, config, cost, paper, reproduction  # noqa: F401
+    from . import config, cost, paper, reproduction  # noqa: F401
     from .figures import FIGURES
     from .io import read_dataset, write_dataset  # noqa: F401
     from .report import write_report  # noqa: F401
@@ -253,7 +257,7 @@ def _receive(conn: socket.socket) -> tuple[dict, list[int]]:
     return json.loads(body), fds
 
 
-def _run_child(request: dict, fds: list[int]) -> int:
+def _run_child(request: dict, fds: list[int], command) -> int:
     """In the forked child: take over the command's streams and run it; its status."""
     for target, fd in zip((0, 1, 2), fds):
         os.dup2(fd, target)
@@ -273,11 +277,9 @@ def _run_child(request: dict, fds: list[int]) -> int:
         import numba
 
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
-    from .cli import main
-
     sys.argv = ["dualspin", *request["argv"]]
     try:
-        status = main(request["argv"])
+        status = command(request["argv"])
     except SystemExit as exc:
         status = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
         if not isinstance(exc.code, int) and exc.code is not None:
@@ -303,12 +305,24 @@ def _send(conn: socket.socket, message: dict) -> None:
         pass
 
 
-def serve(path: str, parent: int | None = None, idle: float = IDLE_SECONDS) -> None:
+def command_function(entry: str = COMMAND_ENTRY):
+    """The function ``"module:name"`` names, imported: what a child runs with the argv."""
+    import importlib
+
+    module, _, name = entry.partition(":")
+    return getattr(importlib.import_module(module), name)
+
+
+def serve(path: str, parent: int | None = None, idle: float = IDLE_SECONDS,
+          entry: str = COMMAND_ENTRY) -> None:
     """Import, listen on ``path`` and fork a child per request until told to stop.
 
-    Stops on SIGTERM or SIGINT, when process ``parent`` is gone, or after ``idle``
-    seconds without a request; the children still running then receive SIGTERM.
+    A child runs ``entry`` (``"module:function"``, the command line's ``main``) with the
+    request's arguments.  Stops on SIGTERM or SIGINT, when process ``parent`` is gone, or
+    after ``idle`` seconds without a request; the children still running then receive
+    SIGTERM.
     """
+    command = command_function(entry)
     preload()
     wake_r, wake_w = os.pipe()
     os.set_blocking(wake_w, False)
@@ -346,13 +360,13 @@ def serve(path: str, parent: int | None = None, idle: float = IDLE_SECONDS) -> N
                 conn.close()
                 continue
             reason = _decline_reason(request) if len(fds) == 3 else "no streams"
-            command = " ".join(["dualspin", *map(str, request.get("argv", []))])
+            line = " ".join(["dualspin", *map(str, request.get("argv", []))])
             if reason is not None:
                 for fd in fds:
                     os.close(fd)
                 _send(conn, {"declined": reason})
                 conn.close()
-                _say(f"declined {command}: {reason}")
+                _say(f"declined {line}: {reason}")
                 continue
             pid = os.fork()
             if pid == 0:                                  # the child
@@ -368,14 +382,14 @@ def serve(path: str, parent: int | None = None, idle: float = IDLE_SECONDS) -> N
                         other.close()
                     os.close(wake_r)
                     os.close(wake_w)
-                    status = _run_child(request, fds)
+                    status = _run_child(request, fds, command)
                 finally:
                     _flush_and_exit(status)
             for fd in fds:
                 os.close(fd)
             _send(conn, {"pid": pid})
-            children[pid] = (conn, time.monotonic(), command)
-            _say(f"process {pid}: {command}")
+            children[pid] = (conn, time.monotonic(), line)
+            _say(f"process {pid}: {line}")
     finally:
         listener.close()
         try:
@@ -438,8 +452,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--idle", type=float, default=IDLE_SECONDS,
                         help=f"exit after this many seconds without a request "
                              f"(default {IDLE_SECONDS:g})")
+    parser.add_argument("--entry", default=COMMAND_ENTRY,
+                        help=f"module:function each child runs with the command's arguments "
+                             f"(default {COMMAND_ENTRY})")
     args = parser.parse_args(argv)
-    serve(args.socket, parent=args.parent, idle=args.idle)
+    serve(args.socket, parent=args.parent, idle=args.idle, entry=args.entry)
     return 0
 
 
