@@ -19,7 +19,7 @@ from dualspin.figures import (FIGURES, critical_trajectory, damping_moment_seque
 from dualspin.figures.critical import DELTA_C_LABEL, DELTA_M_LABEL
 from dualspin.figures.labels import fixed_conditions, symbol_tex, unit_text
 from dualspin.figures.quantity import with_unit
-from dualspin.figures.sequences import match_hopf, panel_thresholds
+from dualspin.figures.sequence_marks import match_hopf, panel_thresholds
 from dualspin.io import write_dataset
 
 

@@ -204,7 +204,7 @@ def test_fig6_and_fig8_shade_where_the_equilibrium_is_linearly_stable(tmp_path, 
 
 
 def test_stable_intervals_end_at_the_zero_of_the_growth_rate_or_at_a_gap():
-    from dualspin.figures.hopf import stable_intervals
+    from dualspin.figures.stability import stable_intervals
 
     x = np.array([5.0, 0.0, 1.0, 2.0, 3.0, 4.0, 6.0])        # unsorted on purpose
     g = np.array([-1.0, 1.0, -1.0, -3.0, 1.0, np.nan, -2.0])

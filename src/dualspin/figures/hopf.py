@@ -12,8 +12,8 @@ so their markers are placed in turn along the curves, and a note in each panel s
 which cases coincide at the panel's scale and by how much they differ at most.  Units
 are the datasets' own (``units`` of ``density``, ``eig_real``, ``cycle_amplitude``).
 
-:func:`growth_rate` and :func:`stable_intervals` give where the equilibrium is linearly
-stable (max Re λ < 0), for this figure and for the shading of Figs. 6 and 8.
+Where the equilibrium is linearly stable (max Re λ < 0) comes from
+:mod:`dualspin.figures.stability`, as for the shading of Figs. 6 and 8.
 """
 
 from __future__ import annotations
@@ -31,8 +31,9 @@ from . import legend, style
 from .labels import axis_label, case_wind, paper_value
 from .phase import wind_label
 from .quantity import DEGREE, quantity, times_ten
+from .stability import growth_rate
 
-__all__ = ["hopf_analysis", "case_label", "growth_rate", "stable_intervals"]
+__all__ = ["hopf_analysis", "case_label"]
 
 ANALYSIS_REQUIRED = ("density", "eig_real")
 PAPER_HOPF_CLAIM = "hopf.rho"
@@ -51,46 +52,6 @@ def case_label(ds: xr.Dataset) -> str:
     """Legend text of a hopf case: its wind (attributes ``wy2``/``wz2``, else read from the
     case name, e.g. ``fp1_rho_wy20``)."""
     return wind_label(*case_wind(ds.attrs))
-
-
-def growth_rate(ds: xr.Dataset) -> np.ndarray:
-    """max Re λ [s⁻¹] over the modes of ``eig_real`` at each density of ``ds`` (NaN where
-    no mode has a value): the equilibrium is linearly stable where it is negative."""
-    real = ds["eig_real"].transpose("density", ...).values.astype(float)
-    real = real.reshape(ds.sizes["density"], -1)
-    finite = np.isfinite(real).any(axis=1)
-    out = np.full(real.shape[0], np.nan)
-    out[finite] = np.max(np.where(np.isfinite(real[finite]), real[finite], -np.inf), axis=1)
-    return out
-
-
-def stable_intervals(x, growth) -> list[tuple[float, float]]:
-    """The intervals of ``x`` where ``growth`` < 0, in increasing order.
-
-    An end between two grid values where ``growth`` changes sign is put at its zero by
-    linear interpolation; next to a NaN (no equilibrium found) or at the end of the grid
-    the interval ends at the last grid value where it is known to be negative.
-    """
-    x = np.asarray(x, float)
-    g = np.asarray(growth, float)
-    order = np.argsort(x)
-    x, g = x[order], g[order]
-
-    def zero(i: int) -> float:          # between i - 1 and i, both finite, of opposite sign
-        return float(x[i - 1] + (x[i] - x[i - 1]) * g[i - 1] / (g[i - 1] - g[i]))
-
-    out, start = [], None
-    for i in range(x.size):
-        stable = bool(np.isfinite(g[i]) and g[i] < 0 and np.isfinite(x[i]))
-        known = i > 0 and np.isfinite(g[i - 1]) and np.isfinite(g[i])
-        if stable and start is None:
-            start = zero(i) if known else float(x[i])
-        elif not stable and start is not None:
-            out.append((start, zero(i) if known and g[i] >= 0 else float(x[i - 1])))
-            start = None
-    if start is not None:
-        out.append((start, float(x[-1])))
-    return out
 
 
 # ----------------------------------------------------------------- Hopf analysis

@@ -1,4 +1,5 @@
-"""The publication style shared by every figure, the figure output, and input checks.
+"""The publication style shared by every figure, the figure output, and input checks
+(those of :mod:`dualspin.figures.inputs`).
 
 Figures are built on :class:`matplotlib.figure.Figure` with an Agg canvas, so they
 never touch pyplot's global state or the interactive backend.  Sizes are for a
@@ -12,16 +13,18 @@ from __future__ import annotations
 import contextlib
 import os
 import re
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterator
 
 import matplotlib
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from ..io import InputError, atomic_path, source_of
+from ..io import atomic_path
+from .inputs import input_error, require_variables
 
 __all__ = ["COLUMN_WIDTH", "PAGE_WIDTH", "OKABE_ITO", "REFERENCE_GREY", "RC", "styled",
-           "new_figure", "panel_label", "save", "feature_point_key", "require_variables"]
+           "new_figure", "panel_label", "save", "feature_point_key", "input_error",
+           "require_variables"]
 
 #: Width of one journal column and of the full page [inch].
 COLUMN_WIDTH = 3.5
@@ -106,31 +109,3 @@ def save(fig: Figure, out_base: str | os.PathLike) -> None:
 def feature_point_key(name: str) -> tuple:
     """Sort key ordering feature points by number: FP1, FP2, ..., FP10."""
     return tuple(int(t) if t.isdigit() else t for t in re.split(r"(\d+)", name))
-
-
-def input_error(who: str, message: str, ds=None) -> InputError:
-    """An :class:`~dualspin.io.InputError` for figure ``who``: opens with the file ``ds``
-    was read from (when there is one), then ``message``."""
-    source = source_of(ds) if ds is not None else ""
-    return InputError(f"{source + ': ' if source else ''}{who}: {message}")
-
-
-def require_variables(ds, names: Iterable[str], who: str, label: str) -> None:
-    """Raise :class:`~dualspin.io.InputError` (a ValueError) naming what ``ds`` lacks
-    among variables/attributes.
-
-    ``names`` lists variable or coordinate names; an entry ``"attrs:x"`` asks for the
-    attribute ``x``.  The message opens with the file ``ds`` was read from (when it was
-    read from one); ``who`` (the figure function) and ``label`` (which input) follow.
-    """
-    missing = []
-    for name in names:
-        if name.startswith("attrs:"):
-            if name.removeprefix("attrs:") not in ds.attrs:
-                missing.append(f"attribute {name.removeprefix('attrs:')}")
-        elif name not in ds.variables:
-            missing.append(name)
-    if missing:
-        source = source_of(ds)
-        raise InputError(f"{source + ': ' if source else ''}{who}: {label} lacks "
-                         f"{', '.join(missing)}")
