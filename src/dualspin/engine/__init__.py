@@ -21,17 +21,18 @@ from ..lazy import package_dir, package_getattr, type_checking_imports
 if TYPE_CHECKING:
     from .batch import (STATUS_DIVERGED, STATUS_FAILED, STATUS_OK, BatchSolution,
                         CompiledSystem, integrate_batch)
+    from .cycle_branch import CycleBranch, CycleFold
+    from .cycle_continuation import continue_cycles_from_hopf
     from .equilibria import (ContinuationError, NewtonError, continue_equilibrium,
                              newton_equilibrium)
     from .hopf import (HopfError, HopfPoint, detect_hopf, eigenvalues_along_branch,
                        first_lyapunov_coefficient, hopf_points_on_branch, refine_hopf,
                        track_eigenvalues)
     from .lyapunov import LyapunovCoefficient, lyapunov_coefficient
-    from .periodic import (CycleBranch, CycleFold, PeriodicOrbit, ShootingError,
-                           continue_cycles_from_hopf, floquet_multipliers, monodromy,
-                           sample_orbit, shoot_periodic_orbit)
     from .sequences import (DIVERGED, FAILED, OSCILLATING, SETTLED, ProjectionSequence,
                             Transition, projection_sequence)
+    from .shooting import (PeriodicOrbit, ShootingError, floquet_multipliers, monodromy,
+                           sample_orbit, shoot_periodic_orbit)
     from .stability import classify_equilibrium, oscillation_modes, sorted_eigenvalues
     from .system import System
     from .thresholds import (ThresholdBracket, ThresholdLadder, converged_critical_values,

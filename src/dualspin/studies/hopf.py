@@ -36,10 +36,11 @@ import xarray as xr
 from .. import config as cfg
 from ..engine import ContinuationError, NewtonError, oscillation_modes
 from ..engine.batch import integrate_batch, sample_grid
+from ..engine.cycle_continuation import continue_cycles_from_hopf
 from ..engine.equilibria import EquilibriumBranch
 from ..engine.hopf import HopfError, detect_hopf, hopf_points_on_branch
 from ..engine.outcomes import failure_causes
-from ..engine.periodic import ShootingError, continue_cycles_from_hopf
+from ..engine.shooting import ShootingError
 from ..model.compiled import parameter_vector
 from . import outcomes
 from .common import (DEG, ClaimSet, attrs, branch_eigenvalues, case_parameters, field_attrs,

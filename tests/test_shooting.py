@@ -1,4 +1,4 @@
-"""Periodic orbits, Floquet multipliers and cycle continuation on systems with known answers."""
+"""Shooting, monodromy and Floquet multipliers on systems with known answers."""
 
 from __future__ import annotations
 
@@ -11,17 +11,18 @@ import numpy as np
 import pytest
 import scipy.integrate
 
-from dualspin.engine import (ShootingError, System, continue_cycles_from_hopf, detect_hopf,
-                             monodromy, periodic, refine_hopf, sample_orbit, shoot_periodic_orbit)
+from compiled_path import refuse_scipy_integration
+from dualspin.engine import (ShootingError, System, detect_hopf, monodromy, refine_hopf,
+                             sample_orbit, shoot_periodic_orbit, shooting)
 from dualspin.engine._dop853 import driver_key
+from dualspin.engine.shooting import (AMPLITUDE_SAMPLES, describe_orbit, orbit_amplitude,
+                                      period_grid, variational_flow)
 from dualspin.engine.variational import (variational_parameters, variational_start,
                                          variational_system)
 from dualspin.model import jacobian, rhs
-from dualspin.model.classic import lorenz_hopf_r
 from dualspin.model.compiled import PARAMETER_NAMES, parameter_vector, rocket_jacobian_compiled
 from dualspin.studies.common import rocket_compiled_system, rocket_system
-from isolated import outcomes
-from systems import BAUTIN, BRUSSELATOR, LORENZ
+from systems import BAUTIN, BRUSSELATOR
 
 ROCKET = rocket_system()
 #: The rocket without its compiled counterpart: the SciPy fallback of the periodic analysis.
@@ -33,11 +34,9 @@ def _brusselator_divergence(x, p):
     return -(p["b"] + 1.0) + 2.0 * X * Y - X * X
 
 
-@pytest.fixture(scope="module")
-def bautin_branch():
-    h = refine_hopf(BAUTIN, {"mu": -0.1}, "mu", (-0.1, 0.1), [0.0, 0.0])
-    return continue_cycles_from_hopf(BAUTIN, {"mu": 0.0}, h, steps=200, step_size=0.05,
-                                     amplitude0=0.05, parameter_bounds=(-1.0, 0.5))
+def _bautin_cycle(s: float) -> np.ndarray:
+    """The point (sqrt(s), 0) of the Bautin cycle r² = s, which lies at μ = s² − s."""
+    return np.array([math.sqrt(s), 0.0])
 
 
 @pytest.mark.parametrize("a", [1.0, 2.0])
@@ -90,119 +89,72 @@ def test_shooting_reports_failure_where_no_cycle_exists():
         shoot_periodic_orbit(BRUSSELATOR, {"a": a, "b": b}, x_h + 0.1, -1.0)
 
 
-def test_continuation_passes_the_fold_of_cycles(bautin_branch):
-    br = bautin_branch
-    assert len(br.folds) == 1
-    fold = br.folds[0]
-    assert fold.parameter == pytest.approx(-0.25, abs=1e-5)
-    np.testing.assert_allclose(fold.amplitude, math.sqrt(0.5), rtol=1e-5)
-    assert fold.period == pytest.approx(2 * math.pi, rel=1e-8)
-    # Inner (unstable) branch from the Hopf point down to the fold, outer (stable) beyond.
-    k = int(np.argmin(br.parameter))
-    assert np.all(np.diff(br.parameter[:k + 1]) < 0) and np.all(np.diff(br.parameter[k:]) > 0)
-    assert not br.stable[:k].any() and br.stable[k + 1:].all()
-    r2 = br.amplitude[:, 0] ** 2
-    root = np.sqrt(1 + 4 * br.parameter)
-    expected = np.where(br.stable, (1 + root) / 2, (1 - root) / 2)
-    np.testing.assert_allclose(r2, expected, atol=1e-7)
-    np.testing.assert_allclose(br.period, 2 * math.pi, rtol=1e-8)
-    nontrivial = np.array([np.delete(m, np.argmin(np.abs(m - 1))) for m in br.multipliers])[:, 0]
-    np.testing.assert_allclose(nontrivial.real, np.exp(4 * math.pi * r2 * (1 - 2 * r2)),
-                               rtol=1e-6, atol=1e-9)
-    assert br.stop_reason == "parameter_bounds" and br.parameter[-1] <= 0.5
-    assert [kind for _, kind in br.stability_changes] == ["fold"]
-    assert br.stability_changes[0][0] == pytest.approx(-0.25, abs=0.02)
+def test_period_grid_spans_one_period_in_equal_steps():
+    t = period_grid(2.5, 8)
+    assert t.shape == (9,) and t[0] == 0.0 and t[-1] == 2.5
+    np.testing.assert_allclose(np.diff(t), 2.5 / 8, rtol=1e-14)
 
 
-def test_first_cycle_agrees_with_the_normal_form(bautin_branch):
-    h = bautin_branch.hopf
-    assert h.criticality == "subcritical"
-    # First cycle: amplitude0·|q_i| with μ ≈ −r² (normal-form prediction μ = −ω l1 ρ²/β').
-    np.testing.assert_allclose(bautin_branch.amplitude[0], 0.05 / math.sqrt(2), rtol=1e-6)
-    assert bautin_branch.parameter[0] == pytest.approx(-0.05**2 / 2, rel=2e-3)
-    t, x = bautin_branch.sample(0, num=64)
-    np.testing.assert_allclose(np.hypot(x[:, 0], x[:, 1]), 0.05 / math.sqrt(2), rtol=1e-8)
+@pytest.mark.parametrize("num", [16, 32, 64, 128])
+def test_orbit_amplitude_refines_the_extrema_to_fourth_order(num):
+    """A cosine of amplitude A whose extrema fall midway between samples (offset δ = h/2,
+    h = 2π/num): the parabola's vertex is cos δ + sin²δ cos²(h/2)/(2 cos δ) =
+    A(1 − 3h⁴/128 + O(h⁶)), where the largest sample is off by A h²/8."""
+    A, h = 1.3, 2 * math.pi / num
+    t = np.linspace(0.0, 1.0, num + 1)
+    x = np.stack([A * np.cos(2 * math.pi * t - math.pi / num), np.full(num + 1, 0.7)], axis=-1)
+    amp = orbit_amplitude(x)
+    assert amp[0] - A == pytest.approx(-3 * A * h**4 / 128, rel=4 * h**2 / 10)
+    assert amp[1] == 0.0                           # a constant component: no parabola
 
 
-def test_lorenz_unstable_cycles_towards_the_homoclinic_orbit():
-    sigma, b = 10.0, 8.0 / 3.0
-    p = {"sigma": sigma, "r": 24.0, "b": b}
-    x0 = [math.sqrt(b * 23.0), math.sqrt(b * 23.0), 23.0]
-    h = refine_hopf(LORENZ, p, "r", (24.0, 25.0), x0)
-    assert h.value == pytest.approx(lorenz_hopf_r(sigma, b), rel=1e-9)
-    br = continue_cycles_from_hopf(LORENZ, p, h, steps=100, step_size=0.1, amplitude0=0.1,
-                                   parameter_bounds=(10.0, 30.0), max_period=1.5)
-    assert br.stop_reason == "period" and "max_period" in br.stop_message
-    assert br.period[-1] > 1.5 and 13.926 < br.parameter[-1] < 16.0
-    # The cycles are born below r_H (subcritical) and exist down towards the homoclinic value.
-    assert np.all(br.parameter < h.value)
-    assert np.all(np.diff(br.parameter) < 0) and np.all(np.diff(br.period) > 0)
-    assert not br.stable.any()
-    assert np.all(np.abs(br.multipliers[:, 0]) > 1.0)
-    assert br.folds == [] and br.stability_changes == []
-    # The smallest cycle matches the normal form to leading order (checks the size of l1).
-    np.testing.assert_allclose(br.amplitude[0], h.predicted_amplitude(br.parameter[0]), rtol=0.05)
+def test_describe_orbit_tells_the_trivial_multiplier_by_the_flow_direction():
+    """On the Bautin cycle r² = s the flow at (√s, 0) is (0, √s): of a monodromy whose
+    multiplier along e1 is nearer 1 than the one along e2 = f, the trivial one is e2's."""
+    s = 0.7
+    x0 = _bautin_cycle(s)
+    p = {"mu": s * s - s}
+    M = np.diag([1.0 - 1e-9, 1.0 - 1e-3])
+    t = period_grid(2 * math.pi, AMPLITUDE_SAMPLES)
+    xs = math.sqrt(s) * np.stack([np.cos(t), np.sin(t)], axis=-1)
+    xT = x0 + [0.0, 3e-10]
+    orbit = describe_orbit(BAUTIN, p, x0, 2 * math.pi, M, xs, xT, 0.25)
+    assert orbit.multipliers[orbit.trivial_index] == pytest.approx(1.0 - 1e-3)
+    assert orbit.nontrivial_multipliers == pytest.approx([1.0 - 1e-9])
+    assert orbit.stable and orbit.parameter == 0.25 and orbit.period == 2 * math.pi
+    assert orbit.residual == pytest.approx(3e-10, rel=1e-6)
+    np.testing.assert_allclose(orbit.amplitude, math.sqrt(s), rtol=1e-9)
+    unstable = describe_orbit(BAUTIN, p, x0, 2 * math.pi, np.diag([1.5, 1.0]), xs, xT, 0.25)
+    assert unstable.trivial_index == 1 and not unstable.stable
 
 
-def test_non_finite_parameters_and_arguments_get_messages_that_name_them():
-    """A NaN parameter was reported as 'x_guess is an equilibrium' by the shooting and made
-    the monodromy integration run on without end; NaN limits of the cycle continuation were
-    ignored.  Run in a subprocess with a time limit."""
-    res = outcomes("""
-        import math
-        import numpy as np
-        from dualspin.engine import (continue_cycles_from_hopf, floquet_multipliers, monodromy,
-                                     refine_hopf, sample_orbit, shoot_periodic_orbit)
-        from systems import BRUSSELATOR
-        nan = math.nan
-        bad = {"a": 1.0, "b": nan}
-        good = {"a": 1.0, "b": 2.0}
-        h = refine_hopf(BRUSSELATOR, {"a": 1.0, "b": 1.5}, "b", (1.5, 2.5), [1.0, 1.5])
+def test_variational_flow_gives_the_derivatives_of_the_flow():
+    """∂φ_T/∂x0 and ∂φ_T/∂μ against central differences of the flow, on the SciPy path;
+    the saved states end at φ_T(x0), and without the variational equations M is None."""
+    s, T, eps = 0.3, 5.0, 1e-5
+    x0, mu, dmu = _bautin_cycle(s) + [0.05, -0.02], 0.1, 1e-6
+    p = {"mu": mu}
+    param = ({"mu": mu + dmu}, {"mu": mu - dmu}, dmu)
+    fl = variational_flow(BAUTIN, p, x0, T, param=param, times=[0.0, 2.0, T])
 
-        def cycles(**kw):
-            return continue_cycles_from_hopf(BRUSSELATOR, good, h, steps=3, **kw)
+    def end(x, m):
+        return variational_flow(BAUTIN, {"mu": m}, x, T, variational=False).xT
 
-        CASES = {
-            "shoot p": lambda: shoot_periodic_orbit(BRUSSELATOR, bad, [1.1, 2.0], 6.0),
-            "shoot x": lambda: shoot_periodic_orbit(BRUSSELATOR, good, [1.1, nan], 6.0),
-            "shoot tol": lambda: shoot_periodic_orbit(BRUSSELATOR, good, [1.1, 2.0], 6.0, tol=nan),
-            "monodromy p": lambda: monodromy(BRUSSELATOR, bad, [1.1, 2.0], 6.0),
-            "monodromy T": lambda: monodromy(BRUSSELATOR, good, [1.1, 2.0], math.inf),
-            "sample p": lambda: sample_orbit(BRUSSELATOR, bad, [1.1, 2.0], 6.0),
-            "floquet": lambda: floquet_multipliers(np.array([[1.0, nan], [0.0, 1.0]])),
-            "bounds": lambda: cycles(parameter_bounds=(nan, 3.0)),
-            "max_period": lambda: cycles(max_period=nan),
-            "max_amplitude": lambda: cycles(max_amplitude=nan),
-            "min_step": lambda: cycles(min_step=nan),
-            "tol": lambda: cycles(tol=nan),
-            "max_turn_deg": lambda: cycles(max_turn_deg=nan),
-            "trivial_tol": lambda: cycles(trivial_tol=nan),
-            "cycles p": lambda: continue_cycles_from_hopf(BRUSSELATOR, {"a": nan, "b": 2.0}, h,
-                                                          steps=3),
-        }
-    """)
-    expected = {"shoot p": "parameter 'b' = nan", "shoot x": "component 1 (y) is nan",
-                "shoot tol": "tol = nan", "monodromy p": "parameter 'b' = nan",
-                "monodromy T": "T = inf", "sample p": "parameter 'b' = nan",
-                "floquet": "non-finite entries", "bounds": "parameter_bounds = (nan, 3.0)",
-                "max_period": "max_period = nan", "max_amplitude": "max_amplitude = nan",
-                "min_step": "min_step = nan", "tol": "tol = nan",
-                "max_turn_deg": "max_turn_deg = nan", "trivial_tol": "trivial_tol = nan",
-                "cycles p": "parameter 'a' = nan"}
-    for label, text in expected.items():
-        kind, message = res[label]
-        assert kind == "ValueError" and text in message, (label, kind, message)
-        assert "is an equilibrium" not in message
+    M_fd = np.column_stack([(end(x0 + e, mu) - end(x0 - e, mu)) / (2 * eps)
+                            for e in np.eye(2) * eps])
+    np.testing.assert_allclose(fl.M, M_fd, rtol=1e-6, atol=1e-7)
+    np.testing.assert_allclose(fl.dmu, (end(x0, mu + eps) - end(x0, mu - eps)) / (2 * eps),
+                               rtol=1e-6, atol=1e-7)
+    np.testing.assert_array_equal(fl.saved[0], x0)
+    np.testing.assert_allclose(fl.saved[-1], fl.xT, atol=1e-12)
+    plain = variational_flow(BAUTIN, p, x0, T, variational=False)
+    assert plain.M is None and plain.dmu is None and plain.saved is None
+    assert variational_flow(BAUTIN, p, x0, T).dmu is None
 
 
 @pytest.fixture
 def no_scipy_integration(monkeypatch):
-    """Make any call of SciPy's solve_ivp an error: the compiled path must not use it."""
-    def refuse(*args, **kwargs):
-        raise AssertionError("solve_ivp called on a system with a compiled counterpart")
-
-    monkeypatch.setattr(scipy.integrate, "solve_ivp", refuse)
-    monkeypatch.setattr(periodic, "solve_ivp", refuse, raising=False)   # a name bound at import
+    refuse_scipy_integration(monkeypatch)
 
 
 @pytest.fixture(scope="module")
@@ -254,11 +206,11 @@ def test_rocket_flow_is_the_same_by_the_compiled_integrator_and_by_scipy(rocket_
         with monkeypatch.context() as m:
             if label == "compiled":                             # a call would fail
                 m.setattr(scipy.integrate, "solve_ivp", None)
-                m.setattr(periodic, "solve_ivp", None, raising=False)
+                m.setattr(shooting, "solve_ivp", None, raising=False)
             xT, M = monodromy(system, p, x0, T)
-            flow = periodic._flow(system, p, x0, T, param=param)
+            flow = variational_flow(system, p, x0, T, param=param)
             _, xs = sample_orbit(system, p, x0, T, num=32)
-            results[label] = xT, M, flow.dmu, xs, periodic._flow(system, p, x0, T, times=times)
+            results[label] = xT, M, flow.dmu, xs, variational_flow(system, p, x0, T, times=times)
     (xT, M, dmu_c, xs, fl), (xT_s, M_s, dmu_s, xs_s, fl_s) = results["compiled"], results["scipy"]
     scale = np.max(np.abs(x0))
     np.testing.assert_allclose(xT, xT_s, rtol=0, atol=1e-9 * scale)
@@ -270,27 +222,8 @@ def test_rocket_flow_is_the_same_by_the_compiled_integrator_and_by_scipy(rocket_
     assert np.max(np.abs(dmu_c)) > 0
 
 
-def test_rocket_cycles_from_the_hopf_point_obey_liouville(rocket_hopf, fp1,
-                                                         no_scipy_integration):
-    """Cycles continued from the rocket's Hopf point with the compiled integrator: the
-    trivial multiplier is 1 and det M = exp(∫_0^T tr J dt) (Liouville)."""
-    br = continue_cycles_from_hopf(ROCKET, fp1, rocket_hopf, steps=4, step_size=0.3,
-                                   max_step=2.0, parameter_bounds=(0.1, 1.2), state_scale=0.6,
-                                   parameter_scale=0.1)
-    assert len(br) == 4
-    for k in range(len(br)):
-        mult = br.multipliers[k]
-        assert np.min(np.abs(mult - 1.0)) < 1e-6
-        p = fp1.replace(density=float(br.parameter[k]))
-        t, x = br.sample(k, num=4000)
-        flux = np.trapezoid(np.trace(jacobian(x, p), axis1=-2, axis2=-1), t)
-        assert np.prod(mult).real == pytest.approx(math.exp(flux), rel=1e-6)
-        np.testing.assert_allclose(x[-1], x[0], atol=1e-8)
-    assert np.all(br.amplitude[:, 0] > 0)
-
-
 def test_a_failed_compiled_integration_is_a_shooting_error(fp1, monkeypatch, no_scipy_integration):
-    monkeypatch.setattr(periodic, "MAX_STEPS", 100)
+    monkeypatch.setattr(shooting, "MAX_STEPS", 100)
     with pytest.raises(ShootingError, match=r"integration over T = 5 failed: the limit of 100 "
                                             r"steps reached at t = "):
         monodromy(ROCKET, fp1.replace(density=0.3), [1.5, 0.0, 0.0, 80.0], 5.0)
@@ -315,11 +248,16 @@ def test_the_compiled_counterpart_of_a_system_is_checked(fp1):
         monodromy(short, fp1, [0.01, 0.0, 0.0, 0.0], 0.3)
 
 
-def test_scipy_integrate_is_imported_only_for_the_fallback():
-    """The compiled path is the rule for the rocket: periodic.py loads SciPy's integrators
-    only inside the fallback, not when it is imported."""
-    tree = ast.parse(Path(periodic.__file__).read_text())
+@pytest.mark.parametrize("module", ["shooting", "cycle_arclength", "cycle_branch",
+                                    "cycle_continuation"])
+def test_scipy_integrate_is_imported_only_for_the_fallback(module):
+    """The compiled path is the rule for the rocket: the periodic-orbit modules load SciPy's
+    integrators only inside the fallback, not when they are imported."""
+    path = Path(shooting.__file__).with_name(f"{module}.py")
+    tree = ast.parse(path.read_text())
     top = [node for node in tree.body if isinstance(node, (ast.Import, ast.ImportFrom))]
     names = [a.name for n in top if isinstance(n, ast.Import) for a in n.names]
     names += [n.module or "" for n in top if isinstance(n, ast.ImportFrom)]
     assert not [n for n in names if n.startswith("scipy.integrate")], names
+    assert names                                   # the module was read
+
