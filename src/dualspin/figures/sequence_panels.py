@@ -25,10 +25,10 @@ Values keep the units of their Dataset (``units`` attributes).
 
 Raises :class:`~dualspin.io.InputError` (a ValueError), before anything is drawn, naming
 the Dataset (by position and case) and what it lacks when a sequence lacks ``value``,
-``projection``, ``status`` or the attribute ``parameter``, when a threshold set lacks
-``critical``, when a Dataset is none of the three kinds, and when no sequence is given
-at all.  A panel letter no sequence has is no error: the panel is left out, with the
-threshold variants of that letter.
+``projection``, ``status`` or the attribute ``parameter``, when a Dataset is none of the
+three kinds (a threshold set without ``critical`` over ``variant`` is none), and when no
+sequence is given at all.  A panel letter no sequence has is no error: the panel is left
+out, with the threshold variants of that letter.
 """
 
 from __future__ import annotations
@@ -47,11 +47,9 @@ from .sequence_marks import (CriticalValue, HopfMarks, critical_value, finite, h
 
 __all__ = ["Points", "ClassSamples", "ClassChange", "SequencePanel", "split_inputs",
            "class_labels", "sequence_panel", "panels_in_order", "panels_by_wind",
-           "panels_by_letter", "REQUIRED", "THRESHOLD_REQUIRED", "STOPPED_CLASSES",
-           "PARAMETER_NAMES"]
+           "panels_by_letter", "REQUIRED", "STOPPED_CLASSES", "PARAMETER_NAMES"]
 
 REQUIRED = ("value", "projection", "status", "attrs:parameter")
-THRESHOLD_REQUIRED = ("critical",)
 
 DEFAULT_STATUS = {0: "settled", 1: "oscillating", 2: "diverged", 3: "failed"}
 #: The classes of runs that stopped before the end of the window (their samples end).
@@ -344,8 +342,6 @@ def panels_by_letter(datasets: list[xr.Dataset], who: str) -> list[SequencePanel
     threshold variants of its panel and parameter.  A panel no sequence has is left
     out, with its thresholds."""
     sequences, _, thresholds = split_inputs(datasets, who)
-    for k, ds in enumerate(thresholds):
-        require_variables(ds, THRESHOLD_REQUIRED, who, f"threshold dataset {k}")
     order = {id(ds): k for k, ds in enumerate(sequences)}
     sequences = sorted(sequences, key=lambda d: (str(d.attrs.get("panel", "")).strip() or "~",
                                                  order[id(d)]))
