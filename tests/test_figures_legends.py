@@ -6,7 +6,6 @@ on Fig. 12; units and numbers spelled one way in every figure and in Table 3."""
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -372,14 +371,13 @@ def test_table3_says_the_class_checks_in_words_and_units_through_unit_text(tmp_p
 
 # ----------------------------------------------------------------- captions
 
-CAPTIONS = Path(__file__).resolve().parents[1] / "workflow" / "report"
-
-
 def test_captions_name_the_classes_as_the_figures_do_and_type_no_paper_number():
+    from dualspin.figures.catalog import figure_catalog
     from dualspin.paper import paper_claims
 
-    captions = {f.stem: " ".join(f.read_text(encoding="utf-8").replace("−", "-").split())
-                for f in CAPTIONS.glob("*.rst")}
+    captions = {name: " ".join(decl.caption.replace("−", "-").split())
+                for name, decl in figure_catalog().items()}
+    assert set(captions) >= {"fig3", "fig6", "fig8", "fig9", "fig10", "table3", "hopf"}
     for name in ("fig6", "fig8", "fig9", "fig10"):
         assert "not settled" in captions[name] and "oscillating" not in captions[name]
     for name in ("fig6", "fig8"):

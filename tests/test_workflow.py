@@ -31,10 +31,9 @@ from workflow_run import run_snakemake as _snakemake
 
 TINY_JOBS = {(study, case) for study, block in yaml.safe_load(TINY.read_text())["studies"].items()
              for case in block["cases"]}
-#: What the tiny configuration draws: every figure and table rule it has cases for.
-TINY_FIGURE_RULES = {"fig3_phase_trajectories", "fig4_equilibrium_branches", "table3_comparison",
-                     "fig7_limit_cycle", "fig10_static_moment_sequences",
-                     "fig12_critical_trajectory", "hopf_analysis_figure"}
+#: The rules that draw what the tiny configuration has cases for: the one figure rule, and
+#: Table 3's.
+TINY_FIGURE_RULES = {"figure", "table3_comparison"}
 #: What one changed result of eigenvalues/fp2_wy40 reruns: its job and what reads it.
 EIGENVALUE_RERUN = {"run_study": 1, "reproduction_table": 1, "table3_comparison": 1,
                     "html_report": 1, "all": 1}
@@ -370,3 +369,51 @@ def test_invalid_config_stops_before_any_job(tmp_path, path, value, message):
     assert proc.returncode != 0
     assert message in proc.stdout + proc.stderr
     assert not (workdir / "results").exists()
+
+
+EXTRA_FIGURE = '''"""A figure added by one module: the eigenvalues of every eigenvalue case."""
+
+from .style import COLUMN_WIDTH, new_figure, save, styled
+
+__all__ = ["eigenvalue_cloud"]
+
+FIGURE_DECLARATIONS = {
+    "eigencloud": {
+        "draws": "eigenvalue_cloud",
+        "order": 20,
+        "inputs": [{"study": "eigenvalues"}],
+        "category": "4.1 Equilibria",
+        "title": "Eigenvalues of every case",
+        "shows": "The Jacobian eigenvalues of each eigenvalue case in the complex plane.",
+        "paper": "Every equilibrium under wind is a stable focus.",
+        "claims": r"Table 3",
+        "caption": "Eigenvalues of the Jacobian at each case's equilibrium.",
+    },
+}
+
+
+def eigenvalue_cloud(datasets, out_base):
+    with styled():
+        fig = new_figure(COLUMN_WIDTH, 2.5)
+        ax = fig.add_subplot()
+        for ds in datasets:
+            ax.plot(ds["eig_real"].values, ds["eig_imag"].values, "o", label=ds.attrs["case"])
+        ax.set_xlabel("Re λ [s⁻¹]")
+        ax.set_ylabel("Im λ [rad s⁻¹]")
+        save(fig, out_base)
+'''
+
+
+def test_a_new_figure_is_one_module_drawn_by_the_one_figure_rule(tiny_run, tiny, package,
+                                                                  tmp_path):
+    run = _copy_run(tiny_run, tmp_path)
+    edited = Path(shutil.copytree(package, tmp_path / "package"))
+    (edited / "dualspin" / "figures" / "eigencloud.py").write_text(EXTRA_FIGURE)
+    proc = _snakemake(run, tiny, "--quiet", "rules", package=edited)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out[-4000:]
+    # Its own job of the figure rule, and the report that now shows it; nothing else.
+    assert _job_counts(out) == {"figure": 1, "html_report": 1, "all": 1}, out
+    assert (run / "reports" / "figures" / "eigencloud.png").stat().st_size > 0
+    assert (run / "reports" / "figures" / "eigencloud.svg").stat().st_size > 0
+    assert "Eigenvalues of every case" in (run / "reports" / "report.html").read_text()

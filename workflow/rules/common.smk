@@ -14,6 +14,7 @@ from dualspin import config as dualspin_config
 from dualspin import cost as dualspin_cost
 from dualspin import jobserver as dualspin_jobserver
 from dualspin.figures import FIGURES
+from dualspin.figures.catalog import figure_catalog
 from dualspin.io import atomic_path, code_version
 from dualspin.studies import STUDY_FUNCTIONS
 from dualspin.studies.kernels import KERNELS, kernels_for
@@ -225,35 +226,20 @@ def kernel_priority(wildcards):
 # -- figure inputs and final targets -------------------------------------------------
 
 
-def figure_inputs(study, *figures):
-    """``results/{study}/{case}.nc`` of the cases whose ``figure`` key (a name or a list
-    of names) is one of ``figures``, in configuration order (the order of the panels).
-    """
-    out = []
-    for case, spec in config.get("studies", {}).get(study, {}).get("cases", {}).items():
-        keys = spec.get("figure", [])
-        keys = [keys] if isinstance(keys, str) else list(keys)
-        if any(name in keys for name in figures):
-            out.append(f"results/{study}/{case}.nc")
-    return out
+# Every figure as its module declares it (dualspin.figures.catalog); the rule `figure`
+# draws those with study inputs, the rule `table3_comparison` the table.
+FIGURE_CATALOG = figure_catalog()
+DRAWN_FIGURES = [name for name, decl in FIGURE_CATALOG.items() if decl.inputs]
+
+
+def figure_rule_inputs(name):
+    """The study outputs figure ``name`` reads, in its declared order (the panels' order)."""
+    return FIGURE_CATALOG[name].input_paths(config)
 
 
 def figure_names():
-    """The figures whose cases the configuration defines, in the paper's order."""
-    sequences = lambda *names: figure_inputs("projection_sequence", *names)
-    made = {
-        "fig3": cases("phase_trajectories"),
-        "fig4": cases("equilibrium_branch"),
-        "fig6": sequences("fig6"),
-        "fig7": cases("hopf"),
-        "fig8": sequences("fig8"),
-        "fig9": sequences("fig9"),
-        "fig10": sequences("fig10"),
-        "fig11": sequences("fig11"),
-        "fig12": figure_inputs("critical_trajectory", "fig12"),
-        "hopf": cases("hopf"),
-    }
-    return [name for name, inputs in made.items() if inputs]
+    """The figures the configuration gives something to draw, in the paper's order."""
+    return [name for name in DRAWN_FIGURES if FIGURE_CATALOG[name].is_drawn(config)]
 
 
 def report_figures():

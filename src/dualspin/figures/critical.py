@@ -32,6 +32,32 @@ from .quantity import DEGREE, duration_units, quantity
 
 __all__ = ["critical_trajectory"]
 
+#: The figures this module draws: read from the source by :mod:`dualspin.figures.catalog`
+#: (the workflow's rule and inputs, the report's texts and Snakemake's caption).
+FIGURE_DECLARATIONS = {
+    "fig12": {
+        "draws": "critical_trajectory",
+        "order": 9,
+        "inputs": [{"study": "critical_trajectory", "figure": ["fig12"]}],
+        "category": "4.4.1 Static-moment nonlinearity",
+        "title": "Fig. 12 — the motion near the static-moment threshold",
+        "shows": ("The δ1–δ2 path and the total angle of attack at m_z2 = 22.7, w_y2 = 60 m "
+                  "s⁻¹, with δc and δm."),
+        "paper": ("The oscillation amplitude δm comes close to δc = sqrt(−m_z0/m_z2), where the "
+                  "total static moment changes sign; a little more wind or m_z2 gives δm > δc "
+                  "and the static moment stops restoring: the motion diverges."),
+        "claims": r"Fig\. 12(?![0-9])",
+        "caption": ("Fig. 12: the trajectory near the static-moment threshold (FP2, m_z2 = "
+                    "22.7, w_y2 = 60 m s⁻¹) and, where the output holds it, just below this "
+                    "model's own threshold: the δ1–δ2 path with circles at δc = "
+                    "sqrt(−m_z0/m_z2), where the total static moment changes sign, and at the "
+                    "oscillation amplitude δm; and the total angle of attack against time with "
+                    "both levels. δc and δm can lie closer than a line width, so both values "
+                    "are written beside their circles and lines, with the paper's where it "
+                    "gives one."),
+    },
+}
+
 REQUIRED = ("time", "delta1", "delta2", "total_aoa")
 ROW_HEIGHT = 3.3  # [inch]
 DELTA_C_STYLE = {"color": style.OKABE_ITO[1], "linestyle": "--", "lw": 1.0, "zorder": 4}

@@ -27,6 +27,32 @@ from .quantity import DEGREE, quantity
 
 __all__ = ["equilibrium_branches", "format_slope"]
 
+#: The figures this module draws: read from the source by :mod:`dualspin.figures.catalog`
+#: (the workflow's rule and inputs, the report's texts and Snakemake's caption).
+FIGURE_DECLARATIONS = {
+    "fig4": {
+        "draws": "equilibrium_branches",
+        "order": 1,
+        "inputs": [{"study": "equilibrium_branch"}],
+        "category": "4.1 Equilibria",
+        "title": "Fig. 4 — equilibrium angles of attack versus wind speed",
+        "shows": ("The equilibrium followed by Newton continuation in each wind component, with "
+                  "the least-squares slope through the origin."),
+        "paper": ("The equilibrium moves about linearly with the wind speed (FP1 up to 10 m "
+                  "s⁻¹, FP2 up to 40 m s⁻¹): w_y2 > 0 moves δ1 negative, w_z2 > 0 moves δ2 "
+                  "negative."),
+        "claims": r"Fig\. 4(?![0-9])",
+        "caption": ("Fig. 4: equilibrium angles of attack versus wind speed, solved by Newton "
+                    "continuation in the wind speed at FP1 and FP2. The slopes of the "
+                    "least-squares lines through the origin are in the legend; the departures "
+                    "from those lines are in ``results/reproduction.csv``. The w_y2 and w_z2 "
+                    "branches mirror each other, so their curves lie on top of one another: "
+                    "w_y2 is drawn broad with squares, w_z2 thin with circles between them, and "
+                    "the note in each panel names the curves that coincide and by how much they "
+                    "differ at most."),
+    },
+}
+
 REQUIRED = ("wind", "delta1_eq", "delta2_eq", "slope",
             "attrs:feature_point", "attrs:wind_component")
 

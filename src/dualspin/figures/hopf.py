@@ -35,6 +35,36 @@ from .stability import growth_rate
 
 __all__ = ["hopf_analysis", "case_label"]
 
+#: The figures this module draws: read from the source by :mod:`dualspin.figures.catalog`
+#: (the workflow's rule and inputs, the report's texts and Snakemake's caption).
+FIGURE_DECLARATIONS = {
+    "hopf": {
+        "draws": "hopf_analysis",
+        "order": 10,
+        "inputs": [{"study": "hopf"}],
+        "category": "4.3 Bifurcation in air density",
+        "title": "Hopf analysis — eigenvalues and periodic orbits along ρ",
+        "shows": ("Not a figure of the paper: the real parts of the equilibrium's eigenvalues "
+                  "along ρ, and the amplitude of the equilibrium and of the periodic orbits "
+                  "continued from the Hopf point, solid where stable."),
+        "paper": ("The paper reads a Hopf bifurcation with a stable limit cycle off its "
+                  "projection sequences; it reports no eigenvalue crossing or Lyapunov "
+                  "coefficient."),
+        "claims": r"^hopf\.",
+        "caption": ("The Hopf analysis behind §4.3 (not a figure of the paper): (a) the real "
+                    "parts of both eigenvalue pairs of the equilibrium along the air density, "
+                    "with the Hopf point where one crosses zero; (b) the bifurcation diagram, "
+                    "the amplitude of the equilibrium (zero) and of the periodic orbits "
+                    "continued from the Hopf point (shooting, Floquet multipliers), solid where "
+                    "stable and dashed where unstable, with folds, the amplitudes of Fig. 7 and "
+                    "the paper's claims (dotted line, star). The wind cases lie on top of each "
+                    "other; each has its own colour and marker, the markers placed in turn "
+                    "along the curves, and the note in (a) says by how much their eigenvalues "
+                    "differ at most."),
+        "figures": [],
+    },
+}
+
 ANALYSIS_REQUIRED = ("density", "eig_real")
 PAPER_HOPF_CLAIM = "hopf.rho"
 PAPER_AMPLITUDE_CLAIM = "hopf.cycle_amplitude"

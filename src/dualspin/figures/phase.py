@@ -28,6 +28,31 @@ from .quantity import DEGREE, duration_units, with_unit
 
 __all__ = ["phase_portraits", "wind_label"]
 
+#: The figures this module draws: read from the source by :mod:`dualspin.figures.catalog`
+#: (the workflow's rule and inputs, the report's texts and Snakemake's caption).
+FIGURE_DECLARATIONS = {
+    "fig3": {
+        "draws": "phase_portraits",
+        "order": 0,
+        "inputs": [{"study": "phase_trajectories"}],
+        "category": "4.1 Phase trajectories",
+        "title": "Fig. 3 — phase trajectories under steady wind",
+        "shows": ("δ1–δ2 paths over 7 s from the default initial state for the four wind sets "
+                  "of the paper, each against the no-wind path."),
+        "paper": ("The vertical wind w_y2 shifts the centre of the trajectory along δ1 and "
+                  "shrinks the δ1 amplitude; the lateral wind w_z2 shifts it along δ2 and grows "
+                  "the δ2 amplitude; the shift is about proportional to the wind speed; the "
+                  "rocket resists the same wind better at FP1 than at FP2."),
+        "claims": r"Fig\. 3(?![0-9])",
+        "caption": ("Fig. 3: phase trajectories (δ1, δ2) over 7 s from the default initial "
+                    "state, for the four wind sets of the paper, each against the no-wind "
+                    "trajectory (grey dashes). Markers: the equilibrium each run settles "
+                    "towards and the initial state, explained once below the figure; each "
+                    "panel's legend lists its runs. The vertical wind w_y2 shifts the centre "
+                    "along δ1, the lateral wind w_z2 along δ2."),
+    },
+}
+
 REQUIRED = ("delta1", "delta2", "delta1_eq", "delta2_eq", "diverged", "t_diverged",
             "wy2", "wz2", "attrs:feature_point", "attrs:case")
 

@@ -25,6 +25,29 @@ from .quantity import DEGREE, duration_units, quantity
 
 __all__ = ["limit_cycle_portrait"]
 
+#: The figures this module draws: read from the source by :mod:`dualspin.figures.catalog`
+#: (the workflow's rule and inputs, the report's texts and Snakemake's caption).
+FIGURE_DECLARATIONS = {
+    "fig7": {
+        "draws": "limit_cycle_portrait",
+        "order": 4,
+        "inputs": [{"study": "hopf"}],
+        "category": "4.3 Bifurcation in air density",
+        "title": "Fig. 7 — the 'limit cycle' at ρ = 0.35 kg m⁻³",
+        "shows": ("The motion over the paper's 7-s window beside a long run at the same "
+                  "density."),
+        "paper": ("At ρ = 0.35 kg m⁻³ the trajectory is a limit cycle, a periodic solution born "
+                  "at the Hopf bifurcation, of the amplitude in the table."),
+        "claims": r"Fig\. 7(?![0-9])",
+        "caption": ("Fig. 7: the motion at the portrait density (FP1, no wind), which the paper "
+                    "calls a limit cycle: δ1–δ2 and δ1–ωη over the paper's 7-s window, and δ1 "
+                    "over a long run with that window shaded. The note under (a) gives the "
+                    "half-range of δ1 in the window after its transient, at the end of the long "
+                    "run, and the paper's value: a decaying oscillation and a limit cycle look "
+                    "alike in 7 s."),
+    },
+}
+
 PORTRAIT_REQUIRED = ("portrait_time", "portrait_delta1", "portrait_delta2")
 PAPER_AMPLITUDE_CLAIM = "hopf.cycle_amplitude"
 PORTRAIT_HEIGHT = 2.9       # [inch], top row

@@ -66,6 +66,122 @@ __all__ = ["density_sequence", "wind_density_sequences", "wind_sequence",
            "static_moment_sequences", "damping_moment_sequences", "draw_panel",
            "STATUS_COLOURS", "TOP_MARKS"]
 
+#: The figures this module draws: read from the source by :mod:`dualspin.figures.catalog`
+#: (the workflow's rule and inputs, the report's texts and Snakemake's caption).
+FIGURE_DECLARATIONS = {
+    "fig6": {
+        "draws": "density_sequence",
+        "order": 3,
+        "inputs": [{"study": "projection_sequence", "figure": ["fig6"]}, {"study": "hopf"}],
+        "category": "4.3 Bifurcation in air density",
+        "title": "Fig. 6 — δ1–ρ projection sequence",
+        "shows": ("δ1 sampled after the transient (the paper's 7-s protocol) for every air "
+                  "density, with the Hopf point from the eigenvalues and the paper's reading."),
+        "paper": ("Above the critical density the projection collapses to a point near δ1 = 0; "
+                  "below it the projection spreads further as ρ falls, which the paper reads as "
+                  "a Hopf bifurcation in ρ."),
+        "claims": r"Fig\. 6(?![0-9])",
+        "caption": ("Fig. 6: δ1–ρ phase-trajectory projection sequence at FP1 without wind. For "
+                    "every air density the trajectory from the default initial state is "
+                    "integrated, the transient dropped and δ1 sampled at a fixed interval in "
+                    "the window the legend gives (the paper's protocol). Each density is "
+                    "classed by what the samples show within that window: *settled* (their "
+                    "half-range within the settle tolerance) or *not settled* (wider, bounded); "
+                    "\"not settled\" is not \"unstable\": a stable equilibrium approached slowly is "
+                    "still moving at the end of a 7-s run. The light blue band is where the "
+                    "hopf study finds the equilibrium linearly stable (every Re λ < 0), so "
+                    "points that have not settled inside it belong to a decaying motion. Purple "
+                    "line: the Hopf point from the eigenvalues; dotted: the paper's reading; "
+                    "dashed grey: the refined brackets where the class changes. The note under "
+                    "the axis gives each mark's value, or says that the class never changes."),
+    },
+    "fig8": {
+        "draws": "wind_density_sequences",
+        "order": 5,
+        "inputs": [{"study": "projection_sequence", "figure": ["fig6", "fig8"]},
+                   {"study": "hopf"}],
+        "category": "4.3 Bifurcation in air density",
+        "title": "Fig. 8 — δ1–ρ sequences under wind",
+        "shows": ("The sequence of Fig. 6 at w_y2 = 0, 20 and 40 m s⁻¹, each with its own Hopf "
+                  "point."),
+        "paper": "The three sequences look alike: the wind does not move the critical density.",
+        "claims": r"Fig\. 8(?![0-9])",
+        "caption": ("Fig. 8: the δ1–ρ projection sequence of Fig. 6 at each vertical wind speed "
+                    "of the configuration (FP1), one row per wind, each with its own "
+                    "equilibrium's linearly stable densities (light blue, every Re λ < 0), its "
+                    "Hopf point (purple) and the paper's reading (dotted); the values are in "
+                    "the note to the right of each row, and one legend below explains the "
+                    "marks. A density classed \"not settled\" has a motion still wider than the "
+                    "settle tolerance at the end of the window, which inside the blue band is a "
+                    "decaying oscillation, not an instability. The paper claims the critical "
+                    "density does not move with the wind."),
+    },
+    "fig9": {
+        "draws": "wind_sequence",
+        "order": 6,
+        "inputs": [{"study": "projection_sequence", "figure": ["fig9"]}],
+        "category": "4.3 Bifurcation in air density",
+        "title": "Fig. 9 — δ1–w_y2 projection sequence, linear aerodynamics",
+        "shows": "δ1 sampled after the transient for every vertical wind speed at FP1.",
+        "paper": ("No wind speed makes the sequence diverge: with geometric nonlinearity only, "
+                  "wind alone does not cause a bifurcation."),
+        "claims": r"Fig\. 9(?![0-9])",
+        "caption": ("Fig. 9: δ1–w_y2 projection sequence at FP1 with linear aerodynamics (m_z2 "
+                    "= m_zz2 = 0). Each wind speed is classed by what the samples of δ1 show "
+                    "within the window the legend gives: settled, or not settled (still wider "
+                    "than the settle tolerance at the end of the window: a slow decay reads so "
+                    "too; no eigenvalues are among this figure's inputs). The paper claims no "
+                    "wind speed makes the motion diverge; a divergence would show as marks "
+                    "along the top, and the note under the axis says whether the class changes "
+                    "anywhere along the sweep."),
+    },
+    "fig10": {
+        "draws": "static_moment_sequences",
+        "order": 7,
+        "inputs": [{"study": "projection_sequence", "figure": ["fig10"]},
+                   {"study": "threshold", "figure": ["fig10"]}],
+        "category": "4.4.1 Static-moment nonlinearity",
+        "title": "Fig. 10 — instability from the cubic static moment",
+        "shows": ("Sequences in m_z2 at 60 m s⁻¹ wind (a, b) and in the wind at m_z2 = 30 (c, "
+                  "d), with the critical values found by bisection and the paper's."),
+        "paper": ("Beyond a critical m_z2 (or wind speed) the amplitude grows rapidly and the "
+                  "motion diverges; the lateral wind w_z2 destabilises at a lower value than "
+                  "the vertical wind w_y2."),
+        "claims": r"Fig\. 10(?![0-9])",
+        "caption": ("Fig. 10: projection sequences at FP2 with the cubic static moment m_z = "
+                    "m_z0 + m_z2·δ²: δ1 against m_z2 at w_y2 = 60 m s⁻¹ (a) and w_z2 = 60 m s⁻¹ "
+                    "(b), against w_y2 (c) and w_z2 (d) at m_z2 = 30. Classes as the legend "
+                    "names them: settled or not settled within the sampling window, diverged "
+                    "(marks along the top). Purple: the critical value found by bisection "
+                    "(threshold study), the light band its range over the sign patterns of the "
+                    "initial state; dotted: the paper's value; dashed grey: the refined class "
+                    "changes. The values of every mark are in the note under each panel."),
+    },
+    "fig11": {
+        "draws": "damping_moment_sequences",
+        "order": 8,
+        "inputs": [{"study": "projection_sequence", "figure": ["fig11"]},
+                   {"study": "threshold", "figure": ["fig11"]}],
+        "category": "4.4.2 Damping nonlinearity",
+        "title": "Fig. 11 — instability from the cubic damping moment",
+        "shows": ("Sequences in m_zz2 at 60 m s⁻¹ wind (a, b) and in the wind at m_zz2 = −25 "
+                  "(c, d), with the critical values found by bisection and the paper's."),
+        "paper": ("A negative cubic damping term makes the motion diverge beyond a critical "
+                  "value; again w_z2 destabilises before w_y2."),
+        "claims": r"Fig\. 11(?![0-9])",
+        "caption": ("Fig. 11: projection sequences at FP2 with the cubic damping moment m_zz = "
+                    "m_zz0 + m_zz2·δ²: δ1 against m_zz2 at w_y2 = 60 m s⁻¹ (a) and w_z2 = 60 m "
+                    "s⁻¹ (b), against w_y2 (c) and w_z2 (d) at m_zz2 = −25, sampled in the last "
+                    "7 s of a long run. Purple: the critical value found by bisection, the "
+                    "light band its range over the sign patterns of the initial state; dotted: "
+                    "the paper's value; the values are in the note under each panel. With the "
+                    "lateral wind, (b) and (d), δ1 barely moves (the wind acts on δ2, which the "
+                    "sequence outputs do not hold): those panels are ticked in the power of ten "
+                    "their axis label writes out, with the width of the whole band, so that a "
+                    "drift of a small fraction of a degree is not read as a trend over degrees."),
+    },
+}
+
 STATUS_COLOURS = {"settled": style.OKABE_ITO[0], "oscillating": style.OKABE_ITO[2],
                   "diverged": style.OKABE_ITO[1], "failed": style.REFERENCE_GREY}
 #: The marks at the top of the panel for stopped runs: label, marker, colour.

@@ -33,6 +33,26 @@ from .phase import wind_label
 __all__ = ["table3_comparison", "eigenvalue_table", "parse_claim", "class_table",
            "tolerance_text"]
 
+#: The figures this module draws: read from the source by :mod:`dualspin.figures.catalog`
+#: (the workflow's rule and inputs, the report's texts and Snakemake's caption).
+FIGURE_DECLARATIONS = {
+    "table3": {
+        "draws": "table3_comparison",
+        "order": 2,
+        "inputs": [],
+        "category": "4.1 Equilibria",
+        "title": "Table 3 — eigenvalues of the Jacobian at the equilibrium",
+        "shows": "Paper (open markers) against reproduction (dots) in the complex plane.",
+        "paper": ("Every equilibrium under wind is a stable focus: two complex pairs with "
+                  "negative real parts, printed to two decimals."),
+        "claims": r"Table 3",
+        "caption": ("Table 3: Jacobian eigenvalues at the wind-shifted equilibrium, paper "
+                    "against reproduction, with the difference, tolerance and verdict for each "
+                    "entry, and the class of each equilibrium (the paper finds a stable focus) "
+                    "in words."),
+    },
+}
+
 REQUIRED_COLUMNS = ("claim", "paper", "reproduced", "tolerance", "verdict")
 TABLE_COLUMNS = ["case", "mode", "part", "paper", "reproduced", "difference",
                  "tolerance", "verdict"]

@@ -1,5 +1,6 @@
-"""The report's fixed prose: what each figure shows, what the paper says about it, the
-titles of the paper's sections, and the plain explanation of the Hopf question.
+"""The report's fixed prose: the titles of the paper's sections, the verdicts and checks in
+words, and the plain explanation of the Hopf question; what each figure shows and what
+the paper says about it come from the figure's own module (:data:`FIGURE_INFO`).
 
 Numbers never appear here: the paper's values come from the paper data file and the
 reproduced ones from the pipeline's outputs.
@@ -9,6 +10,8 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+
+from ..figures.catalog import figure_catalog
 
 __all__ = ["FigureInfo", "FIGURE_INFO", "SECTION_TITLES", "VERDICT_TEXT", "HOPF_PROTOCOL",
            "HOPF_RIGOROUS", "CHECK_TEXT", "SIGN_TEXT", "section_key", "figure_info",
@@ -32,75 +35,10 @@ class FigureInfo:
     figures: tuple[str, ...] = ()
 
 
-FIGURE_INFO = (
-    FigureInfo("fig3", "Fig. 3 — phase trajectories under steady wind",
-               "δ1–δ2 paths over 7 s from the default initial state for the four wind sets of "
-               "the paper, each against the no-wind path.",
-               "The vertical wind w_y2 shifts the centre of the trajectory along δ1 and shrinks "
-               "the δ1 amplitude; the lateral wind w_z2 shifts it along δ2 and grows the δ2 "
-               "amplitude; the shift is about proportional to the wind speed; the rocket resists "
-               "the same wind better at FP1 than at FP2.",
-               r"Fig\. 3(?![0-9])", ("fig3",)),
-    FigureInfo("fig4", "Fig. 4 — equilibrium angles of attack versus wind speed",
-               "The equilibrium followed by Newton continuation in each wind component, with the "
-               "least-squares slope through the origin.",
-               "The equilibrium moves about linearly with the wind speed (FP1 up to 10 m s⁻¹, FP2 up "
-               "to 40 m s⁻¹): w_y2 > 0 moves δ1 negative, w_z2 > 0 moves δ2 negative.",
-               r"Fig\. 4(?![0-9])", ("fig4",)),
-    FigureInfo("table3", "Table 3 — eigenvalues of the Jacobian at the equilibrium",
-               "Paper (open markers) against reproduction (dots) in the complex plane.",
-               "Every equilibrium under wind is a stable focus: two complex pairs with negative "
-               "real parts, printed to two decimals.",
-               r"Table 3", ("table3",)),
-    FigureInfo("fig6", "Fig. 6 — δ1–ρ projection sequence",
-               "δ1 sampled after the transient (the paper's 7-s protocol) for every air density, "
-               "with the Hopf point from the eigenvalues and the paper's reading.",
-               "Above the critical density the projection collapses to a point near δ1 = 0; below "
-               "it the projection spreads further as ρ falls, which the paper reads as a Hopf "
-               "bifurcation in ρ.",
-               r"Fig\. 6(?![0-9])", ("fig6",)),
-    FigureInfo("fig7", "Fig. 7 — the 'limit cycle' at ρ = 0.35 kg m⁻³",
-               "The motion over the paper's 7-s window beside a long run at the same density.",
-               "At ρ = 0.35 kg m⁻³ the trajectory is a limit cycle, a periodic solution born at the "
-               "Hopf bifurcation, of the amplitude in the table.",
-               r"Fig\. 7(?![0-9])", ("fig7",)),
-    FigureInfo("fig8", "Fig. 8 — δ1–ρ sequences under wind",
-               "The sequence of Fig. 6 at w_y2 = 0, 20 and 40 m s⁻¹, each with its own Hopf point.",
-               "The three sequences look alike: the wind does not move the critical density.",
-               r"Fig\. 8(?![0-9])", ("fig6", "fig8")),
-    FigureInfo("fig9", "Fig. 9 — δ1–w_y2 projection sequence, linear aerodynamics",
-               "δ1 sampled after the transient for every vertical wind speed at FP1.",
-               "No wind speed makes the sequence diverge: with geometric nonlinearity only, wind "
-               "alone does not cause a bifurcation.",
-               r"Fig\. 9(?![0-9])", ("fig9",)),
-    FigureInfo("fig10", "Fig. 10 — instability from the cubic static moment",
-               "Sequences in m_z2 at 60 m s⁻¹ wind (a, b) and in the wind at m_z2 = 30 (c, d), with "
-               "the critical values found by bisection and the paper's.",
-               "Beyond a critical m_z2 (or wind speed) the amplitude grows rapidly and the motion "
-               "diverges; the lateral wind w_z2 destabilises at a lower value than the vertical "
-               "wind w_y2.",
-               r"Fig\. 10(?![0-9])", ("fig10",)),
-    FigureInfo("fig11", "Fig. 11 — instability from the cubic damping moment",
-               "Sequences in m_zz2 at 60 m s⁻¹ wind (a, b) and in the wind at m_zz2 = −25 (c, d), "
-               "with the critical values found by bisection and the paper's.",
-               "A negative cubic damping term makes the motion diverge beyond a critical value; "
-               "again w_z2 destabilises before w_y2.",
-               r"Fig\. 11(?![0-9])", ("fig11",)),
-    FigureInfo("fig12", "Fig. 12 — the motion near the static-moment threshold",
-               "The δ1–δ2 path and the total angle of attack at m_z2 = 22.7, w_y2 = 60 m s⁻¹, with δc "
-               "and δm.",
-               "The oscillation amplitude δm comes close to δc = sqrt(−m_z0/m_z2), where the total "
-               "static moment changes sign; a little more wind or m_z2 gives δm > δc and the "
-               "static moment stops restoring: the motion diverges.",
-               r"Fig\. 12(?![0-9])", ("fig12",)),
-    FigureInfo("hopf", "Hopf analysis — eigenvalues and periodic orbits along ρ",
-               "Not a figure of the paper: the real parts of the equilibrium's eigenvalues along "
-               "ρ, and the amplitude of the equilibrium and of the periodic orbits continued from "
-               "the Hopf point, solid where stable.",
-               "The paper reads a Hopf bifurcation with a stable limit cycle off its projection "
-               "sequences; it reports no eigenvalue crossing or Lyapunov coefficient.",
-               r"^hopf\.", ()),
-)
+#: Every figure of the report, in the paper's order, from the declarations of the figure
+#: modules (:mod:`dualspin.figures.catalog`).
+FIGURE_INFO = tuple(FigureInfo(d.name, d.title, d.shows, d.paper, d.claims, d.figures)
+                    for d in figure_catalog().values())
 
 #: Leading number of a paper section -> its title in the report.
 SECTION_TITLES = {
