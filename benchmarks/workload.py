@@ -25,6 +25,7 @@ import numba
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from dualspin import case_inputs
 from dualspin import config as cfg
 from dualspin.model import RocketParameters
 from dualspin.model.compiled import parameter_vector, rocket_rhs_compiled
@@ -76,11 +77,11 @@ def workload_of_record(n: int = 1000) -> Workload:
     if n < 1:
         raise ValueError(f"n = {n!r}: the number of trajectories must be an integer >= 1")
     config = cfg.load_config(CONFIG)
-    base = cfg.parameters_for(config, "FP2")
+    base = case_inputs.parameters_for(config, "FP2")
     winds = np.linspace(*WIND_RANGE, n)
     vectors = np.ascontiguousarray(parameter_vector(base.replace(wy2=winds),
-                                                    cfg.divergence_bound(config)))
-    return Workload(base=base, winds=winds, vectors=vectors, x0=cfg.initial_state(config))
+                                                    case_inputs.divergence_bound(config)))
+    return Workload(base=base, winds=winds, vectors=vectors, x0=case_inputs.initial_state(config))
 
 
 def spread(n: int, k: int) -> np.ndarray:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from dualspin import case_inputs
 from dualspin import config as cfg
 from workflow_run import TINY, run_snakemake
 
@@ -23,12 +24,12 @@ def config() -> dict:
 
 @pytest.fixture(scope="session")
 def fp1(config):
-    return cfg.parameters_for(config, "FP1")
+    return case_inputs.parameters_for(config, "FP1")
 
 
 @pytest.fixture(scope="session")
 def fp2(config):
-    return cfg.parameters_for(config, "FP2")
+    return case_inputs.parameters_for(config, "FP2")
 
 
 @pytest.fixture(scope="session")

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from dualspin import config as cfg
+from dualspin import case_inputs
 from dualspin.engine.batch import integrate_batch
 from dualspin.model import rhs
 from dualspin.model.compiled import parameter_vector
@@ -71,11 +71,11 @@ def test_cheapest_path_reports_engine_and_skips_missing_peers(tmp_path, config):
         assert _row(out, method) is None
 
     # The engine's error against a reference computed here with the NumPy rhs.
-    base = cfg.parameters_for(config, "FP2")
-    x0 = cfg.initial_state(config)
+    base = case_inputs.parameters_for(config, "FP2")
+    x0 = case_inputs.initial_state(config)
     winds = np.linspace(0.0, 60.0, N)
     sol = integrate_batch(rocket_compiled_system(),
-                          parameter_vector(base.replace(wy2=winds), cfg.divergence_bound(config)),
+                          parameter_vector(base.replace(wy2=winds), case_inputs.divergence_bound(config)),
                           x0, 7.0, rtol=1e-10, atol=1e-12)
     ref = np.array([solve_ivp(lambda _t, x, p=base.replace(wy2=float(w)): rhs(x, p), (0.0, 7.0),
                               x0, method="DOP853", rtol=1e-13, atol=1e-15).y[:, -1]

@@ -23,6 +23,7 @@ import pytest
 import xarray as xr
 import yaml
 
+from dualspin import case_inputs
 from dualspin import config as cfg
 from dualspin.cli import main
 from dualspin.io import read_dataset, write_dataset
@@ -89,8 +90,8 @@ def test_run_one_case_from_the_config(tmp_path):
     assert main(["-q", "run", "eigenvalues", "fp2_wy40", "--config", CONFIG, "--out", str(out)]) == 0
     ds = read_dataset(out)
     # the numbers of the slice only: the digest the workflow's job records too
-    assert ds.attrs["config_sha256"] == cfg.slice_sha256(
-        cfg.numeric_slice(cfg.case_slice(cfg.load_config(CONFIG), "eigenvalues", "fp2_wy40")))
+    assert ds.attrs["config_sha256"] == case_inputs.slice_sha256(
+        case_inputs.numeric_slice(case_inputs.case_slice(cfg.load_config(CONFIG), "eigenvalues", "fp2_wy40")))
     assert str(ds["classification"].values) == "stable focus"
 
 
@@ -102,7 +103,7 @@ def test_unknown_case_is_a_one_line_error_and_writes_nothing(tmp_path, capsys):
 
 
 def test_slice_must_match_the_job(tmp_path, capsys):
-    s = cfg.case_slice(cfg.load_config(CONFIG), "eigenvalues", "fp2_wy40")
+    s = case_inputs.case_slice(cfg.load_config(CONFIG), "eigenvalues", "fp2_wy40")
     code, err = cli(["run", "eigenvalues", "fp1_wy10", "--slice", json.dumps(s),
                      "--out", str(tmp_path / "x.nc")], capsys)
     assert code == 2 and "not 'eigenvalues'/'fp1_wy10'" in err

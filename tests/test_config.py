@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from dualspin import case_inputs
 from dualspin import config as cfg
 
 
@@ -95,7 +96,7 @@ def test_missing_keys_are_named(config, schema_path):
 
 
 def test_initial_state_units(config, schema_path):
-    x0 = cfg.initial_state(config)
+    x0 = case_inputs.initial_state(config)
     np.testing.assert_allclose(x0, [-np.pi / 180, np.pi / 180, 0.5, -0.5])
     c = _broken(config, ("initial_state", "delta1", "unit"), "grad")
     with pytest.raises(cfg.ConfigError, match="'initial_state.delta1.unit' = 'grad'"):
@@ -103,21 +104,21 @@ def test_initial_state_units(config, schema_path):
 
 
 def test_slice_is_self_contained_and_hash_is_stable(config):
-    s = cfg.case_slice(config, "eigenvalues", "fp2_wy40")
+    s = case_inputs.case_slice(config, "eigenvalues", "fp2_wy40")
     assert list(s["feature_points"]) == ["FP2"]
     assert s["study"]["spec"]["wy2"] == 40
-    assert cfg.slice_sha256(s) == cfg.slice_sha256(copy.deepcopy(s))
-    other = cfg.case_slice(config, "eigenvalues", "fp2_wz40")
-    assert cfg.slice_sha256(s) != cfg.slice_sha256(other)
+    assert case_inputs.slice_sha256(s) == case_inputs.slice_sha256(copy.deepcopy(s))
+    other = case_inputs.case_slice(config, "eigenvalues", "fp2_wz40")
+    assert case_inputs.slice_sha256(s) != case_inputs.slice_sha256(other)
     with pytest.raises(cfg.ConfigError, match="case 'nope'"):
-        cfg.case_slice(config, "eigenvalues", "nope")
+        case_inputs.case_slice(config, "eigenvalues", "nope")
 
 
 def test_damping_length_option(config):
     c = _broken(config, ("options", "damping_length"), "length_times_diameter")
-    p = cfg.parameters_for(c, "FP1")
+    p = case_inputs.parameters_for(c, "FP1")
     assert p.damping_length == pytest.approx(p.length * p.diameter)
-    assert cfg.parameters_for(config, "FP1").damping_length == p.length
+    assert case_inputs.parameters_for(config, "FP1").damping_length == p.length
 
 
 def test_swept_length_is_refused(config, schema_path):
@@ -235,7 +236,7 @@ def test_estimate_bounds_what_the_studies_integrate(schema_path, monkeypatch):
     for study in ("projection_sequence", "threshold"):
         for case in c["studies"][study]["cases"]:
             runs.clear()
-            STUDY_FUNCTIONS[study](cfg.case_slice(c, study, case))
+            STUDY_FUNCTIONS[study](case_inputs.case_slice(c, study, case))
             est = estimates[(study, case)]
             assert runs
             assert sum(r[0] for r in runs) <= est.trajectories

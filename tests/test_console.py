@@ -252,10 +252,10 @@ def test_the_bar_counts_what_the_integrator_runs(config):
     from dualspin.engine.batch import integrate_batch
     from dualspin.model.compiled import parameter_vector
     from dualspin.studies.common import rocket_compiled_system
-    from dualspin import config as cfg
+    from dualspin import case_inputs
 
-    p = parameter_vector(cfg.parameters_for(config, "FP2"))
-    x0 = cfg.initial_state(config)
+    p = parameter_vector(case_inputs.parameters_for(config, "FP2"))
+    x0 = case_inputs.initial_state(config)
     with console.ProgressBar("count", 10.0, enabled=True) as bar:
         integrate_batch(rocket_compiled_system(), np.tile(p, (5, 1)), x0, 0.3, chunk_size=2)
         assert bar.bar.n == pytest.approx(5 * 0.3)

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from dualspin import case_inputs
 from dualspin import config as cfg
 from dualspin.io import read_dataset, write_dataset
 from dualspin.studies import (critical_trajectory, hopf_study, phase_trajectories,
@@ -25,7 +26,7 @@ def tiny() -> dict:
 
 
 def job(config: dict, study: str, case: str, *, max_steps: int | None = None, spec=None) -> dict:
-    s = cfg.case_slice(config, study, case)
+    s = case_inputs.case_slice(config, study, case)
     if max_steps is not None:
         s["study"]["settings"]["max_steps"] = max_steps
     s["study"]["spec"].update(spec or {})

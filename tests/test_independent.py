@@ -23,7 +23,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from bifurcation_data import hopf_dataset
-from dualspin import config as cfg
+from dualspin import case_inputs
 from dualspin.engine.hopf import hopf_points_on_branch
 from dualspin.model import rhs, total_angle_of_attack
 from dualspin.report.inputs import DatasetEntry, ReportInputs
@@ -98,7 +98,7 @@ def test_calm_characteristic_polynomial_in_closed_form(fp, density, request):
 
 def _short_hopf_slice(config) -> dict:
     """The fp1_rho Hopf case over 0.5..0.2 kg/m³, three cycle steps, a 60-s long run."""
-    s = cfg.case_slice(config, "hopf", "fp1_rho")
+    s = case_inputs.case_slice(config, "hopf", "fp1_rho")
     s["study"]["spec"]["cycle_steps"] = 3
     s["study"]["settings"].update({
         "branch": {"start": 0.5, "stop": 0.2, "step": 0.02, "unit": "kg m-3"},
@@ -183,7 +183,7 @@ def test_protocol_amplitude_matches_an_independent_integration(short_hopf):
     times = np.minimum(t_tr + dt * np.arange(int(math.floor((t_win - t_tr) / dt + 1e-9)) + 1),
                        t_win)
     p = case_parameters(s, s["study"]["spec"].get("fixed")).replace(density=rho_p)
-    outcome, y = _scipy_run(p, cfg.initial_state(s), t_win, cfg.divergence_bound(s),
+    outcome, y = _scipy_run(p, case_inputs.initial_state(s), t_win, case_inputs.divergence_bound(s),
                             t_eval=times)
     assert outcome == "bounded"
     half_range = np.degrees(np.ptp(y[0])) / 2.0
@@ -193,10 +193,10 @@ def test_protocol_amplitude_matches_an_independent_integration(short_hopf):
 def test_threshold_brackets_hold_in_an_independent_integration(config):
     """At the ends of each bracket SciPy finds the same outcome: bounded to the end time
     on the bounded side, at the bound before it on the divergent side."""
-    s = cfg.case_slice(config, "threshold", "mz2_wind60")
+    s = case_inputs.case_slice(config, "threshold", "mz2_wind60")
     s["study"]["settings"]["max_end_time"] = {"value": 7.0, "unit": "s"}
     ds = threshold_study(s)
-    x0, bound = cfg.initial_state(s), cfg.divergence_bound(s)
+    x0, bound = case_inputs.initial_state(s), case_inputs.divergence_bound(s)
     for i, var in enumerate(s["study"]["spec"]["variants"]):
         rungs = int(np.sum(np.isfinite(ds["ladder_lower"].values[i])))
         t_end = float(ds["ladder_end_time"].values[rungs - 1])
@@ -213,11 +213,12 @@ def test_motion_near_the_threshold_matches_an_independent_integration(config):
     """Fig. 12: the configured case ends the same way in SciPy's integration (it diverges
     in this model), and the largest total angle of attack just below the model's
     threshold is the same."""
-    s = cfg.case_slice(config, "critical_trajectory", "fp2_mz2_22p7")
+    s = case_inputs.case_slice(config, "critical_trajectory", "fp2_mz2_22p7")
     ds = critical_trajectory(s)
     spec = s["study"]["spec"]
     p = case_parameters(s, spec.get("fixed"))
-    x0, bound, t_end = cfg.initial_state(s), cfg.divergence_bound(s), spec["duration"]["value"]
+    x0, bound = case_inputs.initial_state(s), case_inputs.divergence_bound(s)
+    t_end = spec["duration"]["value"]
     outcome, _ = _scipy_run(p, x0, t_end, bound)
     assert outcome == ("diverged" if ds["diverged"].item() else "bounded")
     near = p.replace(cm_alpha3=ds["near_cm_alpha3"].item())

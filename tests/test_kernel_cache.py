@@ -34,6 +34,7 @@ PROBE = textwrap.dedent('''
     import numpy as np
     from scipy.integrate import solve_ivp
     import dualspin
+    from dualspin import case_inputs
     from dualspin import config as cfg
     from dualspin.engine import batch
     from dualspin.engine.batch import CompiledSystem, integrate_batch
@@ -42,8 +43,8 @@ PROBE = textwrap.dedent('''
                                          rocket_divergence_compiled, rocket_rhs_compiled)
 
     config = cfg.load_config(sys.argv[1])
-    p = cfg.parameters_for(config, "FP1", wy2=20.0, cm_alpha3=-30.0, cm_q3=5.0)
-    x0 = cfg.initial_state(config)
+    p = case_inputs.parameters_for(config, "FP1", wy2=20.0, cm_alpha3=-30.0, cm_q3=5.0)
+    x0 = case_inputs.initial_state(config)
     t_end = 0.2
     system = CompiledSystem(rocket_rhs_compiled, STATE_NAMES, PARAMETER_NAMES,
                             divergence=rocket_divergence_compiled)

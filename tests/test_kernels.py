@@ -7,6 +7,7 @@ import logging
 
 import pytest
 
+from dualspin import case_inputs
 from dualspin import config as cfg
 from dualspin.engine import batch
 from dualspin.sources import source_closure
@@ -53,7 +54,7 @@ def test_a_case_integrates_with_the_drivers_it_declares_as_warmed_up(study, case
     batch.log.addHandler(records)
     monkeypatch.setattr(batch.log, "level", logging.INFO)
     try:
-        STUDY_FUNCTIONS[study](cfg.case_slice(config, study, case))
+        STUDY_FUNCTIONS[study](case_inputs.case_slice(config, study, case))
     finally:
         batch.log.removeHandler(records)
     assert set(calls) == warmed, f"{study}/{case} integrates with {set(calls)}"

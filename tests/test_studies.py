@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from dualspin import config as cfg
+from dualspin import case_inputs
 from dualspin.paper import paper_claims
 from dualspin.reproduction import collect_claims, reproduction_table
 from dualspin.studies import (calibrate, equilibrium_branch, equilibrium_eigenvalues,
@@ -20,7 +20,7 @@ from dualspin.studies.calibration import (_fit, _fit_with_spread, _Model, sensit
 
 @pytest.fixture(scope="module")
 def table3_rows(config):
-    datasets = [equilibrium_eigenvalues(cfg.case_slice(config, "eigenvalues", case))
+    datasets = [equilibrium_eigenvalues(case_inputs.case_slice(config, "eigenvalues", case))
                 for case in config["studies"]["eigenvalues"]["cases"]]
     table = reproduction_table(collect_claims(datasets))
     return table[table["claim"].str.match(r"eig\.fp\d\.(wy|wz)")]
@@ -44,7 +44,7 @@ def test_every_table3_equilibrium_is_a_stable_focus(table3_rows):
 
 def test_equilibrium_branch_is_linear_and_into_the_wind(config):
     for case, acted in (("fp1_wy", 0), ("fp2_wz", 1)):
-        ds = equilibrium_branch(cfg.case_slice(config, "equilibrium_branch", case))
+        ds = equilibrium_branch(case_inputs.case_slice(config, "equilibrium_branch", case))
         slope = float(ds["slope"][acted])
         assert slope < 0
         assert float(ds["max_departure"][acted]) < 0.01 * abs(slope) * float(ds.wind.max())
@@ -56,14 +56,14 @@ def test_equilibrium_branch_is_linear_and_into_the_wind(config):
 
 def test_equilibrium_slope_matches_the_small_angle_estimate(config):
     """At small angles δ* ≈ −w/v (air-relative angle zero): −57.3/v deg per m/s."""
-    ds = equilibrium_branch(cfg.case_slice(config, "equilibrium_branch", "fp1_wy"))
+    ds = equilibrium_branch(case_inputs.case_slice(config, "equilibrium_branch", "fp1_wy"))
     v = config["feature_points"]["FP1"]["speed"]["value"]
     assert float(ds["slope"][0]) == pytest.approx(-np.degrees(1.0 / v), rel=1e-3)
 
 
 @pytest.fixture(scope="module")
 def calibration(config):
-    return calibrate(cfg.case_slice(config, "calibration", "table3"))
+    return calibrate(case_inputs.case_slice(config, "calibration", "table3"))
 
 
 def test_regression_pin_configured_mass_and_length_are_the_fit(calibration, config):
@@ -94,7 +94,7 @@ def test_refit_spread_is_the_rounding_noise_carried_through_the_sensitivity(cali
     """Errors uniform in ±r (variance r²/3) give the least-squares fit the covariance
     (SᵀS)⁻¹ r²/3; the spread of the n perturbed refits must match it to their sampling
     error (1/√(2n) on a standard deviation, 5 % for the configured 200; 20 % allowed)."""
-    s = cfg.case_slice(config, "calibration", "table3")
+    s = case_inputs.case_slice(config, "calibration", "table3")
     spec = s["study"]["spec"]
     entries = table3_entries(s["feature_points"])
     model = _Model(s, entries, [(name, None) for name in spec["fit"]])
@@ -112,7 +112,7 @@ def test_calibration_recovers_known_parameters_from_a_synthesised_table3(config,
     and printed like the paper (rounded to the digit whose half-unit is ``rounding``):
     the fit returns those parameters exactly from the unrounded table, and within the
     spread that the rounding induces (3 sd of the perturbed refits) from the printed one."""
-    s = cfg.case_slice(config, "calibration", "table3")
+    s = case_inputs.case_slice(config, "calibration", "table3")
     spec = s["study"]["spec"]
     entries = table3_entries(s["feature_points"])
     model = _Model(s, entries, free)
@@ -144,7 +144,7 @@ def test_calibration_residuals_cover_every_table3_number(calibration, config):
 
 
 def test_linearised_refits_agree_with_full_refits(config):
-    s = cfg.case_slice(config, "calibration", "table3")
+    s = case_inputs.case_slice(config, "calibration", "table3")
     entries = table3_entries(s["feature_points"])
     model = _Model(s, entries, [("mass", None), ("length", None)])
     target = np.array([e.value for e in entries])
@@ -160,7 +160,7 @@ def test_linearised_refits_agree_with_full_refits(config):
 
 
 def test_phase_trajectories_shift_and_amplitude(config):
-    ds = phase_trajectories(cfg.case_slice(config, "phase_trajectories", "fp1_wy"))
+    ds = phase_trajectories(case_inputs.case_slice(config, "phase_trajectories", "fp1_wy"))
     assert ds.sizes["run"] == 4 and not ds["diverged"].any()
     centre = ds["centre"].sel(angle="delta1").values
     half = ds["half_range"].sel(angle="delta1").values
@@ -185,7 +185,7 @@ def test_divergent_trajectory_is_a_result_not_an_error(config):
     c = copy.deepcopy(config)
     c["feature_points"]["FP2"]["cm_alpha3"] = {"value": 60.0, "unit": "rad-3",
                                                "provenance": "assumed", "source": "test"}
-    s = cfg.case_slice(c, "phase_trajectories", "fp2_wy")
+    s = case_inputs.case_slice(c, "phase_trajectories", "fp2_wy")
     s["study"]["spec"]["winds"] = [{"wy2": 60.0, "wz2": 0.0}]
     ds = phase_trajectories(s)
     assert int(ds["diverged"][1]) == 1
@@ -197,7 +197,7 @@ def test_divergent_trajectory_is_a_result_not_an_error(config):
 # -- section 4.3-4.4 studies on shortened cases ------------------------------------------
 
 def _slice(config, study, case, **changes):
-    s = cfg.case_slice(config, study, case)
+    s = case_inputs.case_slice(config, study, case)
     s["study"]["spec"].update(changes.pop("spec", {}))
     s["study"]["settings"].update(changes.pop("settings", {}))
     return s
@@ -243,10 +243,10 @@ def test_sequence_study_finds_the_divergence_edge_of_its_threshold(config):
     # on the bound instead of crossing it (docs/protocols.md); stopping just short makes
     # it a divergence stop whatever the integrator's rule for stalls.
     pv = parameter_vector(case_parameters(s, s["study"]["spec"].get("fixed")),
-                          cfg.divergence_bound(s) - 1e-6)
-    duration = cfg.setting(s["study"]["settings"], s["study"]["spec"], "duration")
+                          case_inputs.divergence_bound(s) - 1e-6)
+    duration = case_inputs.setting(s["study"]["settings"], s["study"]["spec"], "duration")
     direct = critical_values(rocket_compiled_system(), pv, sweep["parameter"], sweep["start"],
-                             sweep["stop"], cfg.initial_state(s), duration,
+                             sweep["stop"], case_inputs.initial_state(s), duration,
                              tolerance=sweep["refine"] / 10)
     assert direct.bracketed[0]
     assert abs(edge - direct.critical[0]) <= sweep["refine"]
@@ -263,7 +263,7 @@ def test_sequence_study_finds_the_divergence_edge_of_its_threshold(config):
 def test_critical_trajectory_reports_delta_c_and_the_near_threshold_amplitude(config):
     from dualspin.studies import critical_trajectory
 
-    s = cfg.case_slice(config, "critical_trajectory", "fp2_mz2_22p7")
+    s = case_inputs.case_slice(config, "critical_trajectory", "fp2_mz2_22p7")
     ds = critical_trajectory(s)
     m_z0 = config["feature_points"][s["study"]["spec"]["feature_point"]]["cm_alpha"]["value"]
     m_z2 = s["study"]["spec"]["fixed"]["cm_alpha3"]["value"]

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from dualspin import case_inputs
 from dualspin import config as cfg
 from dualspin.engine import (ContinuationError, NewtonError, System, continue_equilibrium,
                              equilibria, newton_equilibrium)
@@ -24,15 +25,15 @@ from dualspin.studies.equilibrium import line_through_origin
 
 @pytest.fixture(scope="module")
 def fp2_wind(config):
-    return cfg.parameters_for(config, "FP2", wy2=60.0, cm_alpha3=10.0)
+    return case_inputs.parameters_for(config, "FP2", wy2=60.0, cm_alpha3=10.0)
 
 
 def test_rows_with_a_nan_parameter_are_not_integrated_but_reported(config, fp2_wind):
     system = common.rocket_compiled_system()
-    pv = parameter_vector(fp2_wind, cfg.divergence_bound(config))
+    pv = parameter_vector(fp2_wind, case_inputs.divergence_bound(config))
     nan_row = pv.copy()
     nan_row[PARAMETER_NAMES.index("cm_alpha3")] = np.nan     # a threshold that was not found
-    x0 = cfg.initial_state(config)
+    x0 = case_inputs.initial_state(config)
     with pytest.raises(ValueError, match="params must be finite"):
         integrate_batch(system, np.stack([pv, nan_row]), x0, 1.0, sample_interval=0.1)
     sol, reasons = common.integrate_finite(system, np.stack([pv, nan_row, pv]), x0, 1.0,
@@ -50,7 +51,7 @@ def test_rows_with_a_nan_parameter_are_not_integrated_but_reported(config, fp2_w
 
 def test_a_nan_initial_state_is_reported_and_no_row_at_all_is_fine(config, fp2_wind):
     system = common.rocket_compiled_system()
-    pv = parameter_vector(fp2_wind, cfg.divergence_bound(config))
+    pv = parameter_vector(fp2_wind, case_inputs.divergence_bound(config))
     sol, reasons = common.integrate_finite(system, pv, [np.nan, 0.0, 0.0, 0.0], 1.0,
                                            sample_interval=0.5)
     assert sol.status.tolist() == [common.NOT_INTEGRATED]
@@ -119,7 +120,7 @@ def tiny() -> dict:
 
 
 def job(config: dict, study: str, case: str, *, spec=None, settings=None) -> dict:
-    s = cfg.case_slice(config, study, case)
+    s = case_inputs.case_slice(config, study, case)
     s["study"]["spec"].update(copy.deepcopy(spec or {}))
     s["study"]["settings"].update(copy.deepcopy(settings or {}))
     return s
@@ -315,7 +316,7 @@ def test_critical_run_below_a_missing_threshold_is_not_integrated_with_the_reaso
 def _magnus_1p8(config) -> dict:
     c = copy.deepcopy(config)
     c["feature_points"]["FP1"]["cm_magnus"]["value"] = -1.8      # as Table 1 prints it
-    s = cfg.case_slice(c, "calibration", "table3")
+    s = case_inputs.case_slice(c, "calibration", "table3")
     s["study"]["spec"]["perturbations"] = 5
     return s
 

@@ -22,6 +22,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from dualspin import case_inputs
 from dualspin import config as cfg
 from dualspin import cost
 from dualspin.io import read_dataset
@@ -95,11 +96,11 @@ def test_each_job_reads_and_records_its_numeric_slice(tiny_run, tiny):
     for study, case in sorted(TINY_JOBS):
         text = (tiny_run / "results" / "slices" / study / f"{case}.json").read_text()
         slice_ = json.loads(text)
-        assert slice_ == cfg.numeric_slice(cfg.case_slice(config, study, case))
+        assert slice_ == case_inputs.numeric_slice(case_inputs.case_slice(config, study, case))
         for word in ('"provenance"', '"source"', '"description"'):
             assert word not in text, (study, case, word)
         ds = read_dataset(tiny_run / "results" / study / f"{case}.nc")
-        assert ds.attrs["config_sha256"] == cfg.slice_sha256(slice_), (study, case)
+        assert ds.attrs["config_sha256"] == case_inputs.slice_sha256(slice_), (study, case)
 
 
 def test_reproduction_table_and_figures_are_made(tiny_run):
@@ -172,7 +173,7 @@ def test_a_number_edit_reruns_only_its_job(tiny_run, tiny, package, tmp_path):
     assert moved == {own}
     slice_ = json.loads(own.read_text())
     assert slice_["study"]["spec"]["wz2"] == 1.0
-    assert read_dataset(run / target).attrs["config_sha256"] == cfg.slice_sha256(slice_)
+    assert read_dataset(run / target).attrs["config_sha256"] == case_inputs.slice_sha256(slice_)
     proc = _snakemake(run, changed, "-n", "--quiet", "rules", package=package)
     rest = dict(EIGENVALUE_RERUN)
     del rest["run_study"]

@@ -91,6 +91,7 @@ TITLES = {
 
 
 def _load_slice(args) -> dict:
+    from . import case_inputs
     from . import config as cfg
 
     if args.slice is not None:
@@ -108,7 +109,7 @@ def _load_slice(args) -> dict:
         return slice_
     config = cfg.load_config(args.config, args.schema)
     # the same slice the workflow hands the job, so both record the same config_sha256
-    return cfg.numeric_slice(cfg.case_slice(config, args.study, args.case))
+    return case_inputs.numeric_slice(case_inputs.case_slice(config, args.study, args.case))
 
 
 def _trajectory_seconds(slice_: dict) -> float | None:
@@ -146,12 +147,12 @@ def _done(args, what: str) -> None:
 
 
 def cmd_run(args) -> None:
-    from . import config as cfg
+    from . import case_inputs
     from .io import write_dataset
     from .studies import STUDY_FUNCTIONS
 
     if args.study not in STUDY_FUNCTIONS:
-        raise cfg.ConfigError(f"study {args.study!r}: must be one of {sorted(STUDY_FUNCTIONS)}")
+        raise case_inputs.ConfigError(f"study {args.study!r}: must be one of {sorted(STUDY_FUNCTIONS)}")
     slice_ = _load_slice(args)
     func = STUDY_FUNCTIONS[args.study]
     label = _label(args)
@@ -164,7 +165,7 @@ def cmd_run(args) -> None:
             bar.message(msg)
 
         ds = func(slice_, progress=progress)
-    write_dataset(ds, args.out, title=TITLES[args.study], config_sha256=cfg.slice_sha256(slice_),
+    write_dataset(ds, args.out, title=TITLES[args.study], config_sha256=case_inputs.slice_sha256(slice_),
                   command=f"dualspin run {args.study} {args.case}")
     log.info("%s: wrote %s", label, args.out)
     _done(args, console.result_summary(ds))

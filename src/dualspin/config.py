@@ -1,4 +1,4 @@
-"""Reading, validating and slicing the YAML configuration.
+"""Reading and validating the YAML configuration.
 
 A run's configuration is checked before any job starts:
 
@@ -7,9 +7,11 @@ A run's configuration is checked before any job starts:
    (:mod:`dualspin.strict_yaml`);
 1. the JSON schema (``workflow/schemas/config.schema.yaml``): types, known keys,
    signs of strictly positive quantities, allowed option values;
-2. :func:`validate`: every number finite, every unit the one the key expects,
-   every case's feature point defined, every feature point's parameter set and every
-   case's (with its ``fixed`` overrides, each wind, both ends of its sweep) accepted by
+2. :func:`validate`: every number finite, every unit the one the key expects, the
+   settings consistent (:mod:`dualspin.config_consistency`: every feature point a case
+   names defined, sweep ends, brackets and windows ordered, each claim id computed by
+   one case), every feature point's parameter set and every case's (with its
+   ``fixed`` overrides, each wind, both ends of its sweep) accepted by
    :class:`~dualspin.model.RocketParameters`, and the initial state inside the model's
    range: eq. 17 divides by cos δ1 and cos δ2, so |δ1|, |δ2| < 90°, and the total
    angle of attack arccos(cos δ1 cos δ2) must be below ``divergence_bound``;
@@ -17,44 +19,37 @@ A run's configuration is checked before any job starts:
    against the ``budget`` block (defaults in the schema): trajectory-seconds, wall
    time and peak memory per job, wall time of the whole configuration.
 
-Errors are :class:`ConfigError` with a message naming the key path, the value and
-the allowed range.  A *slice* (:func:`case_slice`) is the self-contained part of the
-configuration one job needs; its SHA-256 goes into the job's NetCDF attributes.
+Input: a YAML file (or a mapping) of entries ``{value, unit, ...}``; output: the same
+mapping, unchanged, once every check passes.  Errors are :class:`ConfigError` (defined
+in :mod:`dualspin.case_inputs`, whose builders raise it too) with a message naming the
+file or key path, the value and the allowed range, all problems found together, one
+per line.  The parameter sets, initial state and slices a job runs with
+are built from the validated mapping by :mod:`dualspin.case_inputs`.
 """
 
 from __future__ import annotations
 
-import copy
-import hashlib
-import json
 import math
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import yaml
 
-from .model import FIELD_SPECS, ParameterError, RocketParameters
+from .case_inputs import ANGLE_UNITS, ConfigError, initial_state, overrides, parameters_for
+from .config_consistency import consistency_errors
+from .model import FIELD_SPECS, ParameterError
 from .strict_yaml import DuplicateKeyError, read_yaml
 
-__all__ = ["ConfigError", "load_config", "validate", "parameters_for", "initial_state",
-           "divergence_bound", "case_slice", "slice_sha256", "STUDIES", "default_schema_path",
-           "overrides", "setting", "lateral_wind", "UNSWEEPABLE"]
+__all__ = ["ConfigError", "load_config", "validate", "STUDIES", "default_schema_path",
+           "BUDGET_UNITS"]
 
 #: Files read here, part of the source digest of every module that imports this one.
 __data_files__ = ("data/config.schema.yaml",)
 
 STUDIES = ("phase_trajectories", "equilibrium_branch", "eigenvalues", "calibration",
            "projection_sequence", "threshold", "hopf", "critical_trajectory")
-ANGLE_UNITS = {"deg": math.pi / 180.0, "rad": 1.0}
 INITIAL_STATE_UNITS = {"delta1": "angle", "delta2": "angle", "omega_eta": "rad s-1",
                        "omega_zeta": "rad s-1"}
-#: Coefficients that belong to one flight condition (not to the airframe).
-FEATURE_POINT_KEYS = ("speed", "spin_rate", "cd", "cl_alpha", "density", "cm_alpha", "cm_q",
-                      "cm_magnus")
-#: Fields the configuration derives others from (damping_length from length, S from
-#: diameter): sweeping them alone would leave the derived ones behind.
-UNSWEEPABLE = ("length", "diameter")
 SETTING_UNITS = {"duration": "s", "sample_interval": "s", "max": "m s-1", "step": "m s-1",
                  "transient": "s", "settle_tolerance": "deg", "end_time": "s", "max_end_time": "s",
                  "portrait_density": "kg m-3", "protocol_duration": "s", "protocol_transient": "s",
@@ -62,10 +57,6 @@ SETTING_UNITS = {"duration": "s", "sample_interval": "s", "max": "m s-1", "step"
                  "long_duration": "s"}
 #: Units of the ``budget`` keys (see :mod:`dualspin.cost`).
 BUDGET_UNITS = {"max_job_time": "s", "max_total_time": "s", "max_job_memory": "GiB"}
-
-
-class ConfigError(ValueError):
-    """The configuration is invalid; the message names the key, value and allowed range."""
 
 
 def default_schema_path() -> Path:
@@ -129,215 +120,76 @@ def _walk_numbers(node: Any, path: tuple = ()):
         yield path, node
 
 
+def _unit_error(path: tuple, entry: dict, unit: str) -> list[str]:
+    """The message for an entry at ``path`` whose ``unit`` is not ``unit``, or none."""
+    if entry.get("unit") == unit:
+        return []
+    return [f"config key '{_key(path + ('unit',))}' = {entry.get('unit')!r}: must be {unit!r}"]
+
+
 def _unit_errors(config: dict) -> list[str]:
+    """Every entry in the unit its key expects: the model's fields in
+    :data:`~dualspin.model.FIELD_SPECS` units, the settings in :data:`SETTING_UNITS`."""
     errors = []
-
-    def expect(path: tuple, entry: dict, unit: str):
-        if entry.get("unit") != unit:
-            errors.append(f"config key '{_key(path + ('unit',))}' = {entry.get('unit')!r}: "
-                          f"must be {unit!r}")
-
     for name, entry in config.get("rocket", {}).items():
-        expect(("rocket", name), entry, FIELD_SPECS[name].unit)
+        errors += _unit_error(("rocket", name), entry, FIELD_SPECS[name].unit)
     for fp, block in config.get("feature_points", {}).items():
         for name, entry in block.items():
             if name != "description":
-                expect(("feature_points", fp, name), entry, FIELD_SPECS[name].unit)
+                errors += _unit_error(("feature_points", fp, name), entry, FIELD_SPECS[name].unit)
     for name, entry in config.get("initial_state", {}).items():
-        want = INITIAL_STATE_UNITS[name]
-        if want == "angle":
-            if entry.get("unit") not in ANGLE_UNITS:
-                errors.append(f"config key 'initial_state.{name}.unit' = {entry.get('unit')!r}: "
-                              f"must be one of {sorted(ANGLE_UNITS)}")
-        else:
-            expect(("initial_state", name), entry, want)
+        errors += _initial_state_unit_errors(name, entry)
     for key, entry in config.get("budget", {}).items():
-        expect(("budget", key), entry, BUDGET_UNITS[key])
+        errors += _unit_error(("budget", key), entry, BUDGET_UNITS[key])
     if config.get("divergence_bound", {}).get("unit") != "deg":
         errors.append(f"config key 'divergence_bound.unit' = "
                       f"{config.get('divergence_bound', {}).get('unit')!r}: must be 'deg'")
     for study, block in config.get("studies", {}).items():
-        for key, entry in block.items():
-            if key in SETTING_UNITS:
-                expect(("studies", study, key), entry, SETTING_UNITS[key])
-        if study == "hopf" and "branch" in block:
-            expect(("studies", study, "branch"), block["branch"], FIELD_SPECS["density"].unit)
-        for case, spec in block.get("cases", {}).items():
-            path = ("studies", study, "cases", case)
-            for key, entry in spec.items():
-                if key in SETTING_UNITS and isinstance(entry, dict):
-                    expect(path + (key,), entry, SETTING_UNITS[key])
-            parts = [(path, spec)] + [(path + ("variants", i), v)
-                                      for i, v in enumerate(spec.get("variants", []))]
-            for where, part in parts:
-                for name, entry in part.get("fixed", {}).items():
-                    expect(where + ("fixed", name), entry, FIELD_SPECS[name].unit)
-                if "sweep" in part:
-                    expect(where + ("sweep",), part["sweep"], FIELD_SPECS[part["sweep"]["parameter"]].unit)
+        errors += _study_unit_errors(study, block)
     return errors
 
 
-def _reference_errors(config: dict) -> list[str]:
+def _initial_state_unit_errors(name: str, entry: dict) -> list[str]:
+    """An initial-state angle in one of :data:`ANGLE_UNITS`, a rate in rad s-1."""
+    want = INITIAL_STATE_UNITS[name]
+    if want != "angle":
+        return _unit_error(("initial_state", name), entry, want)
+    if entry.get("unit") in ANGLE_UNITS:
+        return []
+    return [f"config key 'initial_state.{name}.unit' = {entry.get('unit')!r}: "
+            f"must be one of {sorted(ANGLE_UNITS)}"]
+
+
+def _study_unit_errors(study: str, block: dict) -> list[str]:
+    """A study's settings, its Hopf branch and its cases' settings, ``fixed`` values and
+    sweeps (their variants' too) in their units."""
     errors = []
-    fps = sorted(config.get("feature_points", {}))
-    for study, block in config.get("studies", {}).items():
-        for case, spec in block.get("cases", {}).items():
-            refs = [("feature_point", spec.get("feature_point"))]
-            refs += [(f"checks.{i}.feature_point", c.get("feature_point"))
-                     for i, c in enumerate(spec.get("checks", []))]
-            if "compare" in spec:
-                refs.append(("compare.feature_point", spec["compare"]["feature_point"]))
-            for key, fp in refs:
-                if fp is not None and fp not in fps:
-                    errors.append(f"config key 'studies.{study}.cases.{case}.{key}' = {fp!r}: "
-                                  f"must be one of the feature points {fps}")
-            for i, chk in enumerate(spec.get("checks", [])):
-                if chk["free"] in FEATURE_POINT_KEYS and "feature_point" not in chk:
-                    errors.append(f"config key 'studies.{study}.cases.{case}.checks.{i}' = "
-                                  f"{chk!r}: freeing {chk['free']!r} needs a feature_point "
-                                  f"(one of {fps})")
-            if study == "calibration":
-                known = _table3_claims()
-                for i, cid in enumerate(spec.get("exclude", [])):
-                    if cid not in known:
-                        errors.append(f"config key 'studies.{study}.cases.{case}.exclude.{i}' = "
-                                      f"{cid!r}: must be a Table 3 claim id of the paper file "
-                                      f"(e.g. {sorted(known)[0]!r})")
-            if study == "equilibrium_branch" and "step" in spec and "max" in spec:
-                if spec["step"]["value"] > spec["max"]["value"]:
-                    errors.append(f"config key 'studies.{study}.cases.{case}.step.value' = "
-                                  f"{spec['step']['value']!r}: must be <= max ({spec['max']['value']})")
-    errors += _range_errors(config)
-    sample = config.get("studies", {}).get("phase_trajectories")
-    if sample and sample["sample_interval"]["value"] > sample["duration"]["value"]:
-        errors.append(f"config key 'studies.phase_trajectories.sample_interval.value' = "
-                      f"{sample['sample_interval']['value']!r}: must be <= duration "
-                      f"({sample['duration']['value']} s)")
+    for key, entry in block.items():
+        if key in SETTING_UNITS:
+            errors += _unit_error(("studies", study, key), entry, SETTING_UNITS[key])
+    if study == "hopf" and "branch" in block:
+        errors += _unit_error(("studies", study, "branch"), block["branch"],
+                              FIELD_SPECS["density"].unit)
+    for case, spec in block.get("cases", {}).items():
+        path = ("studies", study, "cases", case)
+        for key, entry in spec.items():
+            if key in SETTING_UNITS and isinstance(entry, dict):
+                errors += _unit_error(path + (key,), entry, SETTING_UNITS[key])
+        parts = [(path, spec)] + [(path + ("variants", i), v)
+                                  for i, v in enumerate(spec.get("variants", []))]
+        for where, part in parts:
+            errors += _parameter_unit_errors(where, part)
     return errors
 
 
-def _table3_claims() -> set[str]:
-    """Claim ids of the numeric Table 3 entries (``eig.<fp>.<case>.<mode>.<re|im>``)."""
-    from .paper import paper_claims
-
-    return {c for c in paper_claims().index if c.startswith("eig.") and c.endswith((".re", ".im"))}
-
-
-def _range_errors(config: dict) -> list[str]:
-    """Orderings between settings: sweep ends, brackets, windows."""
-    errors = []
-    studies = config.get("studies", {})
-
-    def need(ok: bool, key: str, value, rule: str):
-        if not ok:
-            errors.append(f"config key '{key}' = {value!r}: must be {rule}")
-
-    def sweep_errors(key: str, part: dict, ends: tuple[str, str]):
-        sw, name = part["sweep"], part["sweep"]["parameter"]
-        need(name not in UNSWEEPABLE, f"{key}.sweep.parameter", name,
-             f"a field other than {list(UNSWEEPABLE)} (others derive from them)")
-        need(name not in part.get("fixed", {}), f"{key}.fixed.{name}", part.get("fixed", {}).get(name),
-             "absent: the parameter is swept")
-        if FIELD_SPECS.get(name) and FIELD_SPECS[name].rule == "positive":
-            need(sw[ends[0]] > 0, f"{key}.sweep.{ends[0]}", sw[ends[0]],
-                 f"> 0 ({name} must be positive)")
-
-    seq = studies.get("projection_sequence")
-    if seq:
-        for case, spec in seq["cases"].items():
-            key = f"studies.projection_sequence.cases.{case}"
-            sweep_errors(key, spec, ("start", "stop"))
-            sw = spec["sweep"]
-            need(sw["stop"] > sw["start"], f"{key}.sweep.stop", sw["stop"],
-                 f"> sweep.start ({sw['start']})")
-            need(sw["step"] <= sw["stop"] - sw["start"], f"{key}.sweep.step", sw["step"],
-                 f"<= stop - start ({sw['stop'] - sw['start']:g})")
-            need(sw["refine"] <= sw["step"], f"{key}.sweep.refine", sw["refine"],
-                 f"<= sweep.step ({sw['step']})")
-            dur, tr = setting(seq, spec, "duration"), setting(seq, spec, "transient")
-            need(tr < dur, f"{key}.transient", tr, f"< duration ({dur} s)")
-            dt = setting(seq, spec, "sample_interval")
-            need(dt <= dur - tr, f"{key}.sample_interval", dt,
-                 f"<= duration - transient ({dur - tr:g} s)")
-    thr = studies.get("threshold")
-    if thr:
-        need(thr["end_time"]["value"] <= thr["max_end_time"]["value"],
-             "studies.threshold.end_time.value", thr["end_time"]["value"],
-             f"<= max_end_time ({thr['max_end_time']['value']} s)")
-        for case, spec in thr["cases"].items():
-            if "order_claim" in spec:
-                lateral = [lateral_wind(v) for v in spec["variants"]]
-                need(lateral.count(True) == 1 and lateral.count(False) == 1,
-                     f"studies.threshold.cases.{case}.order_claim", spec["order_claim"],
-                     "given only for a case with one lateral-wind (w_z2) and one other variant")
-            for i, var in enumerate(spec["variants"]):
-                sweep_errors(f"studies.threshold.cases.{case}.variants.{i}", var, ("lower", "upper"))
-                sw, key = var["sweep"], f"studies.threshold.cases.{case}.variants.{i}.sweep"
-                need(sw["upper"] > sw["lower"], f"{key}.upper", sw["upper"],
-                     f"> lower ({sw['lower']})")
-                need(sw["tolerance"] < sw["upper"] - sw["lower"], f"{key}.tolerance",
-                     sw["tolerance"], f"< upper - lower ({sw['upper'] - sw['lower']:g})")
-    hopf = studies.get("hopf")
-    if hopf:
-        br = hopf["branch"]
-        need(br["start"] != br["stop"], "studies.hopf.branch.stop", br["stop"],
-             f"different from start ({br['start']})")
-        need(br["step"] <= abs(br["stop"] - br["start"]), "studies.hopf.branch.step", br["step"],
-             f"<= |stop - start| ({abs(br['stop'] - br['start']):g})")
-        window = hopf["protocol_duration"]["value"] - hopf["protocol_transient"]["value"]
-        need(window > 0, "studies.hopf.protocol_transient.value", hopf["protocol_transient"]["value"],
-             f"< protocol_duration ({hopf['protocol_duration']['value']} s)")
-        need(hopf["protocol_sample_interval"]["value"] <= window,
-             "studies.hopf.protocol_sample_interval.value", hopf["protocol_sample_interval"]["value"],
-             f"<= protocol_duration - protocol_transient ({window:g} s)")
-        need(hopf["long_duration"]["value"] >= hopf["protocol_duration"]["value"],
-             "studies.hopf.long_duration.value", hopf["long_duration"]["value"],
-             f">= protocol_duration ({hopf['protocol_duration']['value']} s): the window is "
-             "the start of the long run")
-        for case, spec in hopf["cases"].items():
-            need("density" not in spec.get("fixed", {}), f"studies.hopf.cases.{case}.fixed.density",
-                 spec.get("fixed", {}).get("density"), "absent: the branch sweeps the density")
-    crit = studies.get("critical_trajectory")
-    if crit:
-        for case, spec in crit["cases"].items():
-            need(spec["sample_interval"]["value"] <= spec["duration"]["value"],
-                 f"studies.critical_trajectory.cases.{case}.sample_interval.value",
-                 spec["sample_interval"]["value"], f"<= duration ({spec['duration']['value']} s)")
-    errors += _duplicate_claims(studies)
+def _parameter_unit_errors(where: tuple, part: dict) -> list[str]:
+    """A case's (or variant's) ``fixed`` values and sweep in their fields' units."""
+    errors = [message for name, entry in part.get("fixed", {}).items()
+              for message in _unit_error(where + ("fixed", name), entry, FIELD_SPECS[name].unit)]
+    if "sweep" in part:
+        errors += _unit_error(where + ("sweep",), part["sweep"],
+                              FIELD_SPECS[part["sweep"]["parameter"]].unit)
     return errors
-
-
-def lateral_wind(variant: dict) -> bool:
-    """Whether a threshold variant's wind is lateral (w_z2), swept or fixed."""
-    fixed = variant.get("fixed", {})
-    return variant["sweep"]["parameter"] == "wz2" or fixed.get("wz2", {}).get("value", 0.0) != 0.0
-
-
-def _duplicate_claims(studies: dict) -> list[str]:
-    """Claim ids that more than one case would compute."""
-    seen: dict[str, str] = {}
-    errors = []
-    for study, block in studies.items():
-        for case, spec in block.get("cases", {}).items():
-            ids = list(spec.get("claims", {}).values()) + [v["claim"] for v in spec.get("variants", [])]
-            ids += [spec["order_claim"]] if "order_claim" in spec else []
-            for cid in ids:
-                where = f"studies.{study}.cases.{case}"
-                if cid in seen:
-                    errors.append(f"config key '{where}' claim {cid!r}: already computed by "
-                                  f"'{seen[cid]}'; claim ids must be unique")
-                seen.setdefault(cid, where)
-    return errors
-
-
-def setting(block: dict, spec: dict, key: str) -> float:
-    """A study setting's value, the case's own if it overrides the study's."""
-    return float(spec[key]["value"] if key in spec else block[key]["value"])
-
-
-def overrides(fixed: dict | None) -> dict[str, float]:
-    """Parameter overrides ``{field: value}`` from a case's ``fixed`` block (units checked)."""
-    return {name: float(entry["value"]) for name, entry in (fixed or {}).items()}
 
 
 def validate(config: dict, schema_path: str | Path | None = None) -> dict:
@@ -351,7 +203,7 @@ def validate(config: dict, schema_path: str | Path | None = None) -> dict:
               for path, value in _walk_numbers(config) if not math.isfinite(value)]
     errors += _schema_errors(config, schema_path or default_schema_path())
     if not errors:
-        errors += _unit_errors(config) + _reference_errors(config)
+        errors += _unit_errors(config) + consistency_errors(config)
     if not errors:
         for fp in config["feature_points"]:
             try:
@@ -412,28 +264,30 @@ def _case_parts(study: str, block: dict, case: str, spec: dict) -> list[tuple[st
     ``value`` name the setting that adds to the overrides, if one does)."""
     fixed = overrides(spec.get("fixed"))
     where = f"studies.{study}.cases.{case}"
-
-    def end(key: str, name: str, value, base: dict = fixed):
-        return (key, value, {**base, name: float(value)})
-
     if study == "phase_trajectories":
         return [(f"{where}.winds.{i}", w, {**fixed, **{k: float(v) for k, v in w.items()}})
                 for i, w in enumerate(spec["winds"])]
     if study == "eigenvalues":
         return [(where, None, {**fixed, "wy2": float(spec["wy2"]), "wz2": float(spec["wz2"])})]
     if study == "equilibrium_branch":
-        return [end(f"{where}.max.value", spec["component"], spec["max"]["value"])]
+        return [_swept_end(f"{where}.max.value", spec["component"], spec["max"]["value"], fixed)]
     if study == "projection_sequence":
         sw = spec["sweep"]
-        return [end(f"{where}.sweep.{e}", sw["parameter"], sw[e]) for e in ("start", "stop")]
+        return [_swept_end(f"{where}.sweep.{e}", sw["parameter"], sw[e], fixed)
+                for e in ("start", "stop")]
     if study == "threshold":
-        return [end(f"{where}.variants.{i}.sweep.{e}", var["sweep"]["parameter"],
-                    var["sweep"][e], overrides(var.get("fixed")))
+        return [_swept_end(f"{where}.variants.{i}.sweep.{e}", var["sweep"]["parameter"],
+                           var["sweep"][e], overrides(var.get("fixed")))
                 for i, var in enumerate(spec["variants"]) for e in ("lower", "upper")]
     if study == "hopf":
-        return [end(f"studies.hopf.branch.{e}", "density", block["branch"][e])
+        return [_swept_end(f"studies.hopf.branch.{e}", "density", block["branch"][e], fixed)
                 for e in ("start", "stop")]
     return [(f"{where}.fixed", None, fixed)]
+
+
+def _swept_end(key: str, name: str, value, base: dict) -> tuple[str, Any, dict]:
+    """The part of one end ``value`` of a sweep of field ``name`` over the overrides ``base``."""
+    return (key, value, {**base, name: float(value)})
 
 
 def _case_parameter_errors(config: dict) -> list[str]:
@@ -476,91 +330,3 @@ def load_config(path: str | Path, schema_path: str | Path | None = None) -> dict
     except OSError as exc:
         raise ConfigError(f"{path}: cannot be read: {exc.strerror or exc}") from None
     return validate(config, schema_path)
-
-
-# -- building model inputs -------------------------------------------------------
-
-def parameters_for(config: dict, feature_point: str, **overrides: Any) -> RocketParameters:
-    """The :class:`RocketParameters` of one feature point, with optional overrides.
-
-    The feature point's entries override the shared ``rocket`` block; the damping
-    length follows ``options.damping_length``.
-    """
-    if feature_point not in config["feature_points"]:
-        raise ConfigError(f"feature point {feature_point!r}: must be one of "
-                          f"{sorted(config['feature_points'])}")
-    values: dict[str, Any] = {k: e["value"] for k, e in config["rocket"].items()}
-    values.update({k: e["value"] for k, e in config["feature_points"][feature_point].items()
-                   if k != "description"})
-    options = config["options"]
-    values.update(overrides)
-    if "damping_length" not in overrides:
-        ell = values["length"]
-        values["damping_length"] = (ell if options["damping_length"] == "length"
-                                    else ell * values["diameter"])
-    return RocketParameters(**values, lift_wind=options["lift_wind"])
-
-
-def initial_state(config: dict) -> np.ndarray:
-    """Initial state ``(δ1, δ2, ωη, ωζ)`` [rad, rad, rad/s, rad/s]."""
-    s = config["initial_state"]
-    out = []
-    for name in ("delta1", "delta2", "omega_eta", "omega_zeta"):
-        factor = ANGLE_UNITS.get(s[name]["unit"], 1.0)
-        out.append(s[name]["value"] * factor)
-    return np.array(out)
-
-
-def divergence_bound(config: dict) -> float:
-    """Bound on the total angle of attack beyond which motion is divergent [rad]."""
-    return math.radians(config["divergence_bound"]["value"])
-
-
-def case_slice(config: dict, study: str, case: str) -> dict:
-    """The self-contained configuration of one job: everything ``study``/``case`` reads.
-
-    It keeps the shared blocks, only the feature points the case refers to, the study's
-    settings and only this case.
-    """
-    if study not in config.get("studies", {}):
-        raise ConfigError(f"study {study!r}: not in the configuration (have "
-                          f"{sorted(config.get('studies', {}))})")
-    block = config["studies"][study]
-    if case not in block["cases"]:
-        raise ConfigError(f"case {case!r} of study {study!r}: not in the configuration "
-                          f"(have {sorted(block['cases'])})")
-    spec = block["cases"][case]
-    fps = {spec["feature_point"]} if "feature_point" in spec else set(config["feature_points"])
-    if "compare" in spec:
-        fps.add(spec["compare"]["feature_point"])
-    if study == "calibration":
-        fps = set(config["feature_points"])
-    out = {k: copy.deepcopy(config[k]) for k in ("rocket", "options", "initial_state",
-                                                  "divergence_bound")}
-    out["feature_points"] = {fp: copy.deepcopy(config["feature_points"][fp]) for fp in sorted(fps)}
-    settings = {k: copy.deepcopy(v) for k, v in block.items() if k != "cases"}
-    out["study"] = {"name": study, "case": case, "settings": settings,
-                    "spec": copy.deepcopy(spec)}
-    return out
-
-
-def slice_sha256(slice_: dict) -> str:
-    """SHA-256 of a configuration slice in canonical JSON (sorted keys)."""
-    text = json.dumps(slice_, sort_keys=True, separators=(",", ":"), allow_nan=False)
-    return hashlib.sha256(text.encode()).hexdigest()
-
-
-def numeric_slice(slice_: dict) -> dict:
-    """``slice_`` without the strings that only document it: every ``provenance`` and
-    ``source`` of a value and the ``description`` of a feature point.
-
-    No study reads them, so this is what a job's result depends on: the workflow hands
-    it to the job, hashes it to decide a rerun, and the job records its
-    :func:`slice_sha256`.  An edit to a source text thus reruns no simulation.
-    """
-    if isinstance(slice_, dict):
-        return {k: numeric_slice(v) for k, v in slice_.items()
-                if k not in ("provenance", "source", "description")}
-    if isinstance(slice_, list):
-        return [numeric_slice(v) for v in slice_]
-    return slice_

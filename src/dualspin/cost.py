@@ -48,6 +48,7 @@ from pathlib import Path
 from typing import Any
 
 from . import config as cfg
+from .case_inputs import setting
 from .model import FIELD_SPECS, STATE_NAMES
 from .sources import module_file
 from .strict_yaml import read_yaml
@@ -309,9 +310,9 @@ def _equilibrium(config, block, case, spec) -> CaseCost:
 
 
 def _sequence(config, block, case, spec) -> CaseCost:
-    t_end = cfg.setting(block, spec, "duration")
-    transient = cfg.setting(block, spec, "transient")
-    s = sample_count(cfg.setting(block, spec, "sample_interval"), transient, t_end)
+    t_end = setting(block, spec, "duration")
+    transient = setting(block, spec, "transient")
+    s = sample_count(setting(block, spec, "sample_interval"), transient, t_end)
     sw = spec["sweep"]
     v0 = grid_count(sw["start"], sw["stop"], sw["step"])
     rounds = _rounds(sw["step"], sw["refine"] * (1 + 1e-9), POINTS_PER_ROUND + 1.0)

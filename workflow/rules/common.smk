@@ -10,6 +10,7 @@ from pathlib import Path
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import update_config
 
+from dualspin import case_inputs as dualspin_case_inputs
 from dualspin import config as dualspin_config
 from dualspin import cost as dualspin_cost
 from dualspin import jobserver as dualspin_jobserver
@@ -74,7 +75,7 @@ def all_study_outputs():
 
 # -- configuration slices ------------------------------------------------------------
 # Each job reads results/slices/<study>/<case>.json: its configuration slice with the
-# provenance, source and description strings left out (dualspin.config.numeric_slice),
+# provenance, source and description strings left out (dualspin.case_inputs.numeric_slice),
 # the numbers its result depends on. The files are written here, when the Snakefile is
 # read, and only where their content changes, so that a slice's modification time moves
 # exactly when its numbers do and Snakemake reruns exactly the jobs whose numbers
@@ -92,8 +93,8 @@ def slice_path(study, case):
 
 @lru_cache(maxsize=None)
 def _numeric_slice(study, case):
-    return dualspin_config.numeric_slice(
-        dualspin_config.case_slice(config, study, case)
+    return dualspin_case_inputs.numeric_slice(
+        dualspin_case_inputs.case_slice(config, study, case)
     )
 
 
@@ -104,7 +105,7 @@ def slice_text(study, case):
 
 def slice_sha256(study, case):
     """SHA-256 of the job's slice, the ``config_sha256`` its NetCDF file will carry."""
-    return dualspin_config.slice_sha256(_numeric_slice(study, case))
+    return dualspin_case_inputs.slice_sha256(_numeric_slice(study, case))
 
 
 def write_slice(study, case):

@@ -11,7 +11,7 @@ from __future__ import annotations
 import datetime as dt
 from dataclasses import dataclass
 
-from .. import config as cfg
+from ..case_inputs import slice_sha256
 from ..io.provenance import git_commit, package_versions
 from .inputs import ReportInputs, created_time
 
@@ -68,7 +68,7 @@ def run_provenance(inputs: ReportInputs, built: dt.datetime) -> RunProvenance:
         built, package_versions(), git_commit(),
         distinct(str(e.ds.attrs.get("git_commit", "")) for e in entries),
         distinct(str(e.ds.attrs.get("package_versions", "")) for e in entries),
-        cfg.slice_sha256(inputs.config) if inputs.config else None,
+        slice_sha256(inputs.config) if inputs.config else None,
         [OutputStamp(e.path, e.study, created_time(e.ds), str(e.ds.attrs.get("config_sha256", "—")))
          for e in entries])
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import datetime as dt
 
-from .. import config as cfg
+from ..case_inputs import slice_sha256
 from ..io.provenance import DOI, REFERENCE
 from .calibration_findings import (calibration_outputs, fit_settings, fitted_parameters,
                                    identifiability_checks, residual_summary, residuals)
@@ -249,7 +249,7 @@ def parameters(inputs: ReportInputs) -> str:
              "printed in the paper (Table 1 unless the source says otherwise); "
              "<em>fitted</em> — recomputed by the calibration study against Table 3; "
              "<em>assumed</em> — not in the paper, chosen and documented. The full "
-             f"configuration has SHA-256 <code>{esc(cfg.slice_sha256(config))}</code>.</p>"]
+             f"configuration has SHA-256 <code>{esc(slice_sha256(config))}</code>.</p>"]
     header = ("parameter", "quantity", "value", "unit", "provenance", "source")
     for block in parameter_blocks(config):
         parts.append(f"<h3>{esc(block.title)}</h3>"

@@ -35,7 +35,7 @@ import numpy as np
 import xarray as xr
 from scipy.optimize import least_squares
 
-from .. import config as cfg
+from .. import case_inputs
 from ..engine import NewtonError, newton_equilibrium, oscillation_modes, sorted_eigenvalues
 from ..model import FIELD_SPECS, ParameterError
 from ..paper import paper_claims
@@ -89,7 +89,7 @@ class _Model:
     def default(self) -> np.ndarray:
         """The configured values of the free parameters (a shared one read at any point)."""
         first = next(iter(self.slice["feature_points"]))
-        return np.array([getattr(cfg.parameters_for(self.slice, fp or first), name)
+        return np.array([getattr(case_inputs.parameters_for(self.slice, fp or first), name)
                          for name, fp in self.free], dtype=float)
 
     def describe(self, theta: np.ndarray) -> str:
@@ -104,7 +104,7 @@ class _Model:
         for fp, wy, wz in self.cases:
             over = {n: float(v) for (n, f), v in zip(self.free, theta) if f in (None, fp)}
             try:
-                p = cfg.parameters_for(self.slice, fp, wy2=wy, wz2=wz, **over)
+                p = case_inputs.parameters_for(self.slice, fp, wy2=wy, wz2=wz, **over)
                 x, _ = newton_equilibrium(self.system, p, self._guess[(fp, wy, wz)])
             except (ParameterError, NewtonError) as exc:
                 raise FitError(f"left the model's range at {self.describe(theta)} "
@@ -155,7 +155,7 @@ def calibrate(slice_: dict, progress=None) -> xr.Dataset:
     spec = slice_["study"]["spec"]
     entries = table3_entries(slice_["feature_points"])
     if not entries:
-        raise cfg.ConfigError("calibration: no Table 3 entry matches the configured feature points")
+        raise case_inputs.ConfigError("calibration: no Table 3 entry matches the configured feature points")
     excluded = set(spec["exclude"])
     used = np.array([e.claim not in excluded for e in entries])
     rng = np.random.default_rng(spec["seed"])

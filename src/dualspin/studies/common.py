@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
-from .. import config as cfg
+from .. import case_inputs
 from ..engine import System
 from ..engine.batch import BatchSolution, CompiledSystem, integrate_batch
 from ..engine.equilibria import (ContinuationError, EquilibriumBranch, NewtonError,
@@ -104,7 +104,7 @@ def rocket_compiled_system() -> CompiledSystem:
 
 def case_parameters(slice_: dict, fixed: dict | None = None) -> RocketParameters:
     """Parameters of the slice's feature point with a case's ``fixed`` overrides applied."""
-    return parameters_from_slice(slice_, **cfg.overrides(fixed))
+    return parameters_from_slice(slice_, **case_inputs.overrides(fixed))
 
 
 def sign_combinations(x0) -> tuple[np.ndarray, list[str]]:
@@ -156,7 +156,7 @@ def per_element_units(long_name: str, unit_variable: str) -> dict[str, str]:
 
 def parameters_from_slice(slice_: dict, **overrides) -> RocketParameters:
     """Parameters of the feature point named by the slice's case."""
-    return cfg.parameters_for(slice_, slice_["study"]["spec"]["feature_point"], **overrides)
+    return case_inputs.parameters_for(slice_, slice_["study"]["spec"]["feature_point"], **overrides)
 
 
 def wind_tag(wy2: float, wz2: float) -> str:

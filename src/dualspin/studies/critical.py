@@ -26,7 +26,7 @@ import warnings
 import numpy as np
 import xarray as xr
 
-from .. import config as cfg
+from .. import case_inputs
 from ..engine.outcomes import failure_causes
 from ..engine.thresholds import critical_values
 from ..model import total_angle_of_attack
@@ -49,11 +49,11 @@ def critical_trajectory(slice_: dict, progress=None) -> xr.Dataset:
     dt = float(spec["sample_interval"]["value"])
     p = case_parameters(slice_, spec.get("fixed"))
     if not p.cm_alpha3 > 0 or not p.cm_alpha < 0:
-        raise cfg.ConfigError(f"case {slice_['study']['case']!r}: needs cm_alpha < 0 and "
+        raise case_inputs.ConfigError(f"case {slice_['study']['case']!r}: needs cm_alpha < 0 and "
                               f"cm_alpha3 > 0 for delta_c to exist (have {p.cm_alpha}, {p.cm_alpha3})")
     system = rocket_compiled_system()
     bound = outcomes.detection_bound(slice_)
-    x0 = cfg.initial_state(slice_)
+    x0 = case_inputs.initial_state(slice_)
     pv = parameter_vector(p, bound)
     max_steps = outcomes.max_steps(slice_)
 

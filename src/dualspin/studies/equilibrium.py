@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .. import config as cfg
+from .. import case_inputs
 from ..engine import classify_equilibrium
 from ..model import air_relative_angle_of_attack, total_angle_of_attack
 from .common import (DEG, NOT_FOUND, ClaimSet, branch_eigenvalues, follow_branch,
@@ -57,7 +57,7 @@ def _compare(slice_: dict, spec: dict, comp: str, w: np.ndarray, slope: float, c
              progress) -> None:
     """Claim that the rocket turns less at the other feature point under the same winds."""
     other = spec["compare"]["feature_point"]
-    p = cfg.parameters_for(slice_, other)
+    p = case_inputs.parameters_for(slice_, other)
     branch, reasons = follow_branch(rocket_system(), p, comp, w, np.zeros(4))
     acted = 0 if comp == "wy2" else 1
     slope_other, _ = line_through_origin(w[1:], branch.state[1:, acted] * DEG)

@@ -33,7 +33,7 @@ import warnings
 import numpy as np
 import xarray as xr
 
-from .. import config as cfg
+from .. import case_inputs
 from ..engine import ContinuationError, NewtonError, oscillation_modes
 from ..engine.batch import integrate_batch, sample_grid
 from ..engine.cycle_continuation import continue_cycles_from_hopf
@@ -71,7 +71,7 @@ def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
     case = slice_["study"]["case"]
     log = progress or (lambda _msg: None)
     p = case_parameters(slice_, spec.get("fixed"))
-    bound = cfg.divergence_bound(slice_)
+    bound = case_inputs.divergence_bound(slice_)
     system = rocket_system(bound)
     br = settings["branch"]
     rho = parameter_grid(br["start"], br["stop"], br["step"])
@@ -119,7 +119,7 @@ def hopf_study(slice_: dict, progress=None) -> xr.Dataset:
     t_win, t_tr = (float(settings[k]["value"]) for k in ("protocol_duration", "protocol_transient"))
     dt_paper = float(settings["protocol_sample_interval"]["value"])
     t_long = float(settings["long_duration"]["value"])
-    x0 = cfg.initial_state(slice_)
+    x0 = case_inputs.initial_state(slice_)
     pv = parameter_vector(p.replace(density=rho_p), outcomes.detection_bound(slice_))
     csys = rocket_compiled_system()
     # One run serves all three views: the long run, and within its first seconds the
@@ -346,5 +346,5 @@ def _dataset(rho, branch, modes, hopf, cycles, portrait_time, portrait, long, rh
         "criticality": hopf.criticality if hopf else "none",
         "portrait_density": rho_p, "initial_state": str(x0.tolist()),
         "cycle_stop_reason": cycles.stop_reason if cycles is not None else "not continued",
-        "wy2": cfg.overrides(spec.get("fixed")).get("wy2", 0.0),
-        "wz2": cfg.overrides(spec.get("fixed")).get("wz2", 0.0)})
+        "wy2": case_inputs.overrides(spec.get("fixed")).get("wy2", 0.0),
+        "wz2": case_inputs.overrides(spec.get("fixed")).get("wz2", 0.0)})

@@ -44,7 +44,7 @@ from numbers import Integral
 
 import numpy as np
 
-from .. import config as cfg
+from .. import case_inputs
 from ..engine.outcomes import DEFAULT_MAX_STEPS, DIVERGED, FAILED, REACHED_END, STOP_MEANINGS
 from ..engine.thresholds import ThresholdBracket
 
@@ -80,7 +80,7 @@ def max_steps(slice_: dict) -> int:
     """The study's optional ``max_steps`` setting (step attempts per trajectory)."""
     value = slice_["study"]["settings"].get("max_steps", DEFAULT_MAX_STEPS)
     if isinstance(value, bool) or not isinstance(value, Integral) or value < 1:
-        raise cfg.ConfigError(f"config key 'studies.{slice_['study']['name']}.max_steps' = "
+        raise case_inputs.ConfigError(f"config key 'studies.{slice_['study']['name']}.max_steps' = "
                               f"{value!r}: must be an integer >= 1 (step attempts per "
                               "trajectory)")
     return int(value)
@@ -89,7 +89,7 @@ def max_steps(slice_: dict) -> int:
 def detection_bound(slice_: dict) -> float:
     """The total angle of attack [rad] at which a run is stopped as divergent:
     ``divergence_bound`` less :data:`DETECTION_MARGIN` (see the module notes)."""
-    return cfg.divergence_bound(slice_) - DETECTION_MARGIN
+    return case_inputs.divergence_bound(slice_) - DETECTION_MARGIN
 
 
 def attrs(long_name: str, units: str) -> dict[str, str]:

@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .. import config as cfg
+from .. import case_inputs
 from ..engine.batch import integrate_batch
 from ..model import total_angle_of_attack
 from ..model.compiled import parameter_vector
@@ -46,8 +46,8 @@ def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
     winds = [{"wx2": 0.0, "wy2": 0.0, "wz2": 0.0}]
     winds += [{"wx2": float(w.get("wx2", 0.0)), "wy2": float(w["wy2"]), "wz2": float(w["wz2"])}
               for w in spec["winds"]]
-    x0 = cfg.initial_state(slice_)
-    bound = cfg.divergence_bound(slice_)
+    x0 = case_inputs.initial_state(slice_)
+    bound = case_inputs.divergence_bound(slice_)
     system = rocket_system(bound)
 
     params = [parameters_from_slice(slice_, **wind) for wind in winds]

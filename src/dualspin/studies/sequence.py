@@ -33,7 +33,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .. import config as cfg
+from .. import case_inputs
 from ..engine.sequences import (DIVERGED, FAILED, OSCILLATING, SETTLED, STATUS_MEANINGS,
                                 projection_sequence)
 from ..model import FIELD_SPECS, PAPER_SYMBOLS
@@ -56,13 +56,13 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
     settings, spec = slice_["study"]["settings"], slice_["study"]["spec"]
     case = slice_["study"]["case"]
     sweep, name = spec["sweep"], spec["sweep"]["parameter"]
-    if name in cfg.UNSWEEPABLE:
-        raise cfg.ConfigError(f"config key 'studies.projection_sequence.cases.{case}.sweep."
+    if name in case_inputs.UNSWEEPABLE:
+        raise case_inputs.ConfigError(f"config key 'studies.projection_sequence.cases.{case}.sweep."
                               f"parameter' = {name!r}: cannot be swept (damping_length derives "
                               f"from it); allowed: any other model field")
-    duration = cfg.setting(settings, spec, "duration")
-    transient = cfg.setting(settings, spec, "transient")
-    interval = cfg.setting(settings, spec, "sample_interval")
+    duration = case_inputs.setting(settings, spec, "duration")
+    transient = case_inputs.setting(settings, spec, "transient")
+    interval = case_inputs.setting(settings, spec, "sample_interval")
     component = spec["component"]
     scale, unit = DEG, "degree"                  # the schema allows angles only
     settle = settings["settle_tolerance"]["value"] / DEG
@@ -70,7 +70,7 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
 
     p = case_parameters(slice_, spec.get("fixed"))
     pv = parameter_vector(p, outcomes.detection_bound(slice_))
-    x0 = cfg.initial_state(slice_)
+    x0 = case_inputs.initial_state(slice_)
     values = parameter_grid(sweep["start"], sweep["stop"], sweep["step"])
     if progress:
         progress(f"{values.size} values of {name} in [{values[0]:g}, {values[-1]:g}] "

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .. import config as cfg
+from .. import case_inputs
 from ..engine.thresholds import converged_critical_values, critical_values
 from ..model import FIELD_SPECS, PAPER_SYMBOLS
 from ..model.compiled import parameter_vector
@@ -39,7 +39,7 @@ __all__ = ["threshold_study"]
 
 
 def _label(variant: dict) -> str:
-    fixed = cfg.overrides(variant.get("fixed"))
+    fixed = case_inputs.overrides(variant.get("fixed"))
     parts = [f"{PAPER_SYMBOLS.get(k, k)} = {v:g} {FIELD_SPECS[k].unit}" for k, v in fixed.items()]
     return ", ".join(parts) or "no override"
 
@@ -50,7 +50,7 @@ def threshold_study(slice_: dict, progress=None) -> xr.Dataset:
     case, variants = slice_["study"]["case"], spec["variants"]
     system = rocket_compiled_system()
     bound = outcomes.detection_bound(slice_)
-    x0 = cfg.initial_state(slice_)
+    x0 = case_inputs.initial_state(slice_)
     t0, t_max = settings["end_time"]["value"], settings["max_end_time"]["value"]
     signs, patterns = sign_combinations(x0)
     max_steps = outcomes.max_steps(slice_)
@@ -176,10 +176,10 @@ def threshold_study(slice_: dict, progress=None) -> xr.Dataset:
                         f"sign patterns of the initial state: {_range(by_sign[i])}"
                         + (f" ({lost} lost to solver failures)" if lost else ""))
     if "order_claim" in spec:
-        lat = [i for i, v in enumerate(variants) if cfg.lateral_wind(v)]
-        ver = [i for i, v in enumerate(variants) if not cfg.lateral_wind(v)]
+        lat = [i for i, v in enumerate(variants) if case_inputs.lateral_wind(v)]
+        ver = [i for i, v in enumerate(variants) if not case_inputs.lateral_wind(v)]
         if len(lat) != 1 or len(ver) != 1:
-            raise cfg.ConfigError(f"config key 'studies.threshold.cases.{case}.order_claim': needs "
+            raise case_inputs.ConfigError(f"config key 'studies.threshold.cases.{case}.order_claim': needs "
                                   f"exactly one variant with lateral wind w_z2 and one without")
         a, b = lat[0], ver[0]
         # "First" means nearer the bounded end of the sweep.
