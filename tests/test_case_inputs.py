@@ -8,23 +8,15 @@ import math
 import numpy as np
 import pytest
 
+from config_edits import edited
 from dualspin import case_inputs
 from dualspin.model import FIELD_SPECS, ParameterError
-
-
-def _edited(config, path, value):
-    c = copy.deepcopy(config)
-    node = c
-    for key in path[:-1]:
-        node = node[key]
-    node[path[-1]] = value
-    return c
 
 
 # -- parameter sets ---------------------------------------------------------------------
 
 def test_a_feature_point_overrides_the_rocket_block_and_overrides_come_last(config):
-    c = _edited(config, ("rocket", "cm_magnus"), {"value": 123.0, "unit": "1"})
+    c = edited(config, (("rocket", "cm_magnus"), {"value": 123.0, "unit": "1"}))
     p = case_inputs.parameters_for(c, "FP2")
     fp2, rocket = c["feature_points"]["FP2"], c["rocket"]
     assert p.cm_magnus == fp2["cm_magnus"]["value"] != 123.0
@@ -47,7 +39,7 @@ def test_a_fixed_block_gives_overrides_in_the_units_it_was_checked_in(config):
 
 @pytest.mark.parametrize("option", ["length", "length_times_diameter"])
 def test_the_damping_arm_follows_the_option_unless_given(config, option):
-    c = _edited(config, ("options", "damping_length"), option)
+    c = edited(config, (("options", "damping_length"), option))
     p = case_inputs.parameters_for(c, "FP1")
     want = p.length if option == "length" else p.length * p.diameter
     assert p.damping_length == want
@@ -55,7 +47,7 @@ def test_the_damping_arm_follows_the_option_unless_given(config, option):
 
 
 def test_the_lift_wind_option_reaches_the_parameters(config):
-    c = _edited(config, ("options", "lift_wind"), "as_printed")
+    c = edited(config, (("options", "lift_wind"), "as_printed"))
     assert case_inputs.parameters_for(c, "FP1").lift_wind == "as_printed"
     assert case_inputs.parameters_for(config, "FP1").lift_wind == config["options"]["lift_wind"]
 
@@ -74,9 +66,9 @@ def test_a_parameter_set_outside_the_model_raises_the_models_error(config):
 # -- initial state, bound, settings -------------------------------------------------------
 
 def test_the_initial_state_is_in_radians_whatever_unit_the_angles_are_given_in(config):
-    c = _edited(config, ("initial_state", "delta1"), {"value": 0.02, "unit": "rad"})
-    c["initial_state"]["delta2"] = {"value": -3.0, "unit": "deg"}
-    c["initial_state"]["omega_zeta"] = {"value": 0.25, "unit": "rad s-1"}
+    c = edited(config, (("initial_state", "delta1"), {"value": 0.02, "unit": "rad"}),
+               (("initial_state", "delta2"), {"value": -3.0, "unit": "deg"}),
+               (("initial_state", "omega_zeta"), {"value": 0.25, "unit": "rad s-1"}))
     x0 = case_inputs.initial_state(c)
     assert x0.dtype == np.float64 and x0.shape == (4,)
     np.testing.assert_allclose(
@@ -85,7 +77,7 @@ def test_the_initial_state_is_in_radians_whatever_unit_the_angles_are_given_in(c
 
 
 def test_the_divergence_bound_is_converted_to_radians(config):
-    c = _edited(config, ("divergence_bound", "value"), 45.0)
+    c = edited(config, (("divergence_bound", "value"), 45.0))
     assert case_inputs.divergence_bound(c) == pytest.approx(math.pi / 4, rel=1e-15)
 
 
@@ -167,7 +159,7 @@ def test_the_slice_digest_is_of_its_content_not_its_key_order(config):
     assert len(digest) == 64 and int(digest, 16) >= 0
     reordered = {key: s[key] for key in reversed(list(s))}
     assert case_inputs.slice_sha256(reordered) == digest
-    changed = _edited(s, ("study", "spec", "wy2"), s["study"]["spec"]["wy2"] + 1)
+    changed = edited(s, (("study", "spec", "wy2"), s["study"]["spec"]["wy2"] + 1))
     assert case_inputs.slice_sha256(changed) != digest
     with pytest.raises(ValueError):
-        case_inputs.slice_sha256(_edited(s, ("study", "spec", "wy2"), float("nan")))
+        case_inputs.slice_sha256(edited(s, (("study", "spec", "wy2"), float("nan"))))

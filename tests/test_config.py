@@ -9,16 +9,8 @@ import numpy as np
 import pytest
 
 from dualspin import case_inputs
+from config_edits import edited
 from dualspin import config as cfg
-
-
-def _broken(config, path, value):
-    c = copy.deepcopy(config)
-    node = c
-    for key in path[:-1]:
-        node = node[key]
-    node[path[-1]] = value
-    return c
 
 
 def test_repository_config_is_valid(config):
@@ -68,7 +60,7 @@ def test_repository_config_is_valid(config):
 ])
 def test_bad_values_are_named(config, schema_path, path, value, expected):
     with pytest.raises(cfg.ConfigError) as info:
-        cfg.validate(_broken(config, path, value), schema_path)
+        cfg.validate(edited(config, (path, value)), schema_path)
     assert expected in str(info.value)
 
 
@@ -80,10 +72,10 @@ def test_calibration_check_of_a_flight_coefficient_needs_its_feature_point(confi
 
 
 def test_unknown_keys_are_named_with_the_allowed_ones(config, schema_path):
-    c = _broken(config, ("feature_points", "FP1", "densty"), {"value": 1.0})
+    c = edited(config, (("feature_points", "FP1", "densty"), {"value": 1.0}))
     with pytest.raises(cfg.ConfigError, match=r"'feature_points.FP1': unknown key\(s\) \['densty'\]"):
         cfg.validate(c, schema_path)
-    c = _broken(config, ("colour",), "blue")
+    c = edited(config, (("colour",), "blue"))
     with pytest.raises(cfg.ConfigError, match=r"unknown key\(s\) \['colour'\]"):
         cfg.validate(c, schema_path)
 
@@ -98,33 +90,15 @@ def test_missing_keys_are_named(config, schema_path):
 def test_initial_state_units(config, schema_path):
     x0 = case_inputs.initial_state(config)
     np.testing.assert_allclose(x0, [-np.pi / 180, np.pi / 180, 0.5, -0.5])
-    c = _broken(config, ("initial_state", "delta1", "unit"), "grad")
+    c = edited(config, (("initial_state", "delta1", "unit"), "grad"))
     with pytest.raises(cfg.ConfigError, match="'initial_state.delta1.unit' = 'grad'"):
         cfg.validate(c, schema_path)
-
-
-def test_slice_is_self_contained_and_hash_is_stable(config):
-    s = case_inputs.case_slice(config, "eigenvalues", "fp2_wy40")
-    assert list(s["feature_points"]) == ["FP2"]
-    assert s["study"]["spec"]["wy2"] == 40
-    assert case_inputs.slice_sha256(s) == case_inputs.slice_sha256(copy.deepcopy(s))
-    other = case_inputs.case_slice(config, "eigenvalues", "fp2_wz40")
-    assert case_inputs.slice_sha256(s) != case_inputs.slice_sha256(other)
-    with pytest.raises(cfg.ConfigError, match="case 'nope'"):
-        case_inputs.case_slice(config, "eigenvalues", "nope")
-
-
-def test_damping_length_option(config):
-    c = _broken(config, ("options", "damping_length"), "length_times_diameter")
-    p = case_inputs.parameters_for(c, "FP1")
-    assert p.damping_length == pytest.approx(p.length * p.diameter)
-    assert case_inputs.parameters_for(config, "FP1").damping_length == p.length
 
 
 def test_swept_length_is_refused(config, schema_path):
     sweep = {"parameter": "length", "start": 2.0, "stop": 3.0, "step": 0.1, "refine": 0.01,
              "unit": "m"}
-    bad = _broken(config, ("studies", "projection_sequence", "cases", "fp1_rho", "sweep"), sweep)
+    bad = edited(config, (("studies", "projection_sequence", "cases", "fp1_rho", "sweep"), sweep))
     with pytest.raises(cfg.ConfigError, match="sweep.parameter' = 'length': must be a field other"):
         cfg.validate(bad, schema_path)
 
@@ -248,8 +222,8 @@ def test_estimate_bounds_what_the_studies_integrate(schema_path, monkeypatch):
                                                   (-90.0, "deg", "(-90, 90) deg"),
                                                   (1.6, "rad", "(-1.5708, 1.5708) rad")])
 def test_initial_angle_outside_the_model_is_refused(config, schema_path, value, unit, allowed):
-    c = _broken(config, ("initial_state", "delta1"), {"value": value, "unit": unit,
-                                                       "provenance": "assumed", "source": "test"})
+    c = edited(config, (("initial_state", "delta1"), {"value": value, "unit": unit,
+                                                        "provenance": "assumed", "source": "test"}))
     with pytest.raises(cfg.ConfigError) as info:
         cfg.validate(c, schema_path)
     assert (f"config key 'initial_state.delta1.value' = {value!r} {unit}: must be in {allowed}"
@@ -258,7 +232,7 @@ def test_initial_angle_outside_the_model_is_refused(config, schema_path, value, 
 
 
 def test_initial_state_beyond_the_divergence_bound_is_refused(config, schema_path):
-    c = _broken(config, ("divergence_bound", "value"), 1.0)
+    c = edited(config, (("divergence_bound", "value"), 1.0))
     with pytest.raises(cfg.ConfigError, match=r"'initial_state' = \(delta1 -1.0 deg, delta2 1.0 deg\)"
                                               r": the total angle of attack .* = 1.41\d* deg must "
                                               r"be < divergence_bound \(1 deg\)"):

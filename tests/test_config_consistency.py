@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import copy
-
 import pytest
 
+from config_edits import edited
 from dualspin.config_consistency import FEATURE_POINT_KEYS, consistency_errors
 from dualspin.model import FIELD_SPECS
 from dualspin.paper import paper_claims
@@ -13,16 +12,6 @@ from dualspin.paper import paper_claims
 SEQ = ("studies", "projection_sequence", "cases", "fp1_rho")
 THR = ("studies", "threshold", "cases", "mz2_wind60")
 HOPF = ("studies", "hopf")
-
-
-def _edited(config, *edits):
-    c = copy.deepcopy(config)
-    for path, value in edits:
-        node = c
-        for key in path[:-1]:
-            node = node[key]
-        node[path[-1]] = copy.deepcopy(value)
-    return c
 
 
 def test_the_repository_configuration_is_consistent(config):
@@ -52,18 +41,18 @@ def test_the_feature_points_are_those_of_the_model_that_belong_to_a_flight_condi
      "'studies.equilibrium_branch.cases.fp1_wy.step.value' = 11.0: must be <= max (10.0)"),
 ])
 def test_references_and_the_branch_step_are_checked(config, edits, message):
-    errors = consistency_errors(_edited(config, *edits))
+    errors = consistency_errors(edited(config, *edits))
     assert len(errors) == 1 and errors[0].startswith(f"config key {message}")
 
 
 def test_an_excluded_claim_must_be_of_table_3_of_the_paper_file(config):
     table3 = sorted(c for c in paper_claims().index
                     if c.startswith("eig.") and c.endswith((".re", ".im")))
-    bad = _edited(config, (("studies", "calibration", "cases", "table3", "exclude", 1), "eig.x.re"))
+    bad = edited(config, (("studies", "calibration", "cases", "table3", "exclude", 1), "eig.x.re"))
     assert consistency_errors(bad) == [
         f"config key 'studies.calibration.cases.table3.exclude.1' = 'eig.x.re': must be a Table 3 "
         f"claim id of the paper file (e.g. {table3[0]!r})"]
-    fine = _edited(config, (("studies", "calibration", "cases", "table3", "exclude"), table3[-2:]))
+    fine = edited(config, (("studies", "calibration", "cases", "table3", "exclude"), table3[-2:]))
     assert consistency_errors(fine) == []
 
 
@@ -83,7 +72,7 @@ def test_an_excluded_claim_must_be_of_table_3_of_the_paper_file(config):
       "sample_interval' = 0.11666666666666667: must be <= duration - transient (-1 s)"]),
 ])
 def test_a_projection_sequence_sweep_and_window_are_ordered(config, edits, messages):
-    errors = consistency_errors(_edited(config, *edits))
+    errors = consistency_errors(edited(config, *edits))
     assert errors == [f"config key 'studies.projection_sequence.cases.fp1_rho.{m}" for m in messages]
 
 
@@ -106,7 +95,7 @@ def test_a_projection_sequence_sweep_and_window_are_ordered(config, edits, messa
       "absent: the parameter is swept"]),
 ])
 def test_a_threshold_ladder_brackets_and_order_claim_are_checked(config, edits, messages):
-    assert consistency_errors(_edited(config, *edits)) == [f"config key {m}" for m in messages]
+    assert consistency_errors(edited(config, *edits)) == [f"config key {m}" for m in messages]
 
 
 @pytest.mark.parametrize("edits, messages", [
@@ -132,18 +121,18 @@ def test_a_threshold_ladder_brackets_and_order_claim_are_checked(config, edits, 
      ["'studies.phase_trajectories.sample_interval.value' = 8.0: must be <= duration (7.0 s)"]),
 ])
 def test_the_hopf_branch_and_the_sampling_windows_are_checked(config, edits, messages):
-    assert consistency_errors(_edited(config, *edits)) == [f"config key {m}" for m in messages]
+    assert consistency_errors(edited(config, *edits)) == [f"config key {m}" for m in messages]
 
 
 def test_a_claim_computed_by_two_cases_is_named_with_the_first(config):
-    bad = _edited(config, (HOPF + ("cases", "fp1_rho_wy40", "claims", "hopf_point"), "hopf.rho.wy20"))
+    bad = edited(config, (HOPF + ("cases", "fp1_rho_wy40", "claims", "hopf_point"), "hopf.rho.wy20"))
     assert consistency_errors(bad) == [
         "config key 'studies.hopf.cases.fp1_rho_wy40' claim 'hopf.rho.wy20': already computed by "
         "'studies.hopf.cases.fp1_rho_wy20'; claim ids must be unique"]
 
 
 def test_all_problems_come_together_references_first_the_phase_window_last(config):
-    bad = _edited(config,
+    bad = edited(config,
                   (("studies", "phase_trajectories", "sample_interval", "value"), 8.0),
                   (HOPF + ("cases", "fp1_rho_wy40", "claims", "hopf_point"), "hopf.rho.wy20"),
                   (HOPF + ("long_duration", "value"), 5.0),
