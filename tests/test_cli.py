@@ -144,9 +144,9 @@ def _listing(out: str, title: str) -> dict[str, str]:
 
 
 def test_help_lists_every_study_and_figure_with_its_purpose(capsys):
-    from dualspin.cli import TITLES
     from dualspin.figures import FIGURES
     from dualspin.studies import STUDY_FUNCTIONS
+    from dualspin.studies.catalog import study_catalog
 
     top, run, figure = _help(capsys), _help(capsys, "run"), _help(capsys, "figure")
     for out in (top, run):
@@ -154,7 +154,8 @@ def test_help_lists_every_study_and_figure_with_its_purpose(capsys):
         assert list(studies) == list(STUDY_FUNCTIONS), out
         for name, purpose in studies.items():
             # the title, whole or cut at a word with an ellipsis
-            assert purpose and TITLES[name].startswith(purpose.removesuffix("…")), (name, out)
+            title = study_catalog()[name].title
+            assert purpose and title.startswith(purpose.removesuffix("…")), (name, out)
     for out in (top, figure):
         figures = _listing(out, "figures")
         assert list(figures) == list(FIGURES), out

@@ -64,8 +64,9 @@ def test_one_study_imports_its_own_module_only():
     assert names == ["phase_trajectories", "equilibrium_branch", "eigenvalues", "calibration",
                      "projection_sequence", "threshold", "hopf", "critical_trajectory"]
     assert function == "equilibrium_eigenvalues"
-    assert studies == ["dualspin.studies.common", "dualspin.studies.eigenvalues",
-                       "dualspin.studies.outcomes"]
+    # the catalog reads the other studies' declarations from their source, not by import
+    assert studies == ["dualspin.studies.catalog", "dualspin.studies.common",
+                       "dualspin.studies.eigenvalues", "dualspin.studies.outcomes"]
     assert not matplotlib
 
 

@@ -78,17 +78,6 @@ EPILOG = """exit status:
   130, 143  interrupted by SIGINT or SIGTERM (128 + signal); no partial output is left
 """
 
-TITLES = {
-    "phase_trajectories": "Phase trajectories of the angular motion under steady wind (Fig. 3)",
-    "equilibrium_branch": "Equilibrium of the angular motion versus wind speed (Fig. 4)",
-    "eigenvalues": "Jacobian eigenvalues at the equilibrium under wind (Table 3)",
-    "calibration": "Calibration of omitted rocket parameters against Table 3",
-    "projection_sequence": "Phase trajectory projection sequence over one parameter (Figs. 6, 8-11)",
-    "threshold": "Critical parameter values for divergence of the angular motion (section 4.4)",
-    "hopf": "Hopf bifurcation in air density: equilibrium branch, Lyapunov coefficient, cycles",
-    "critical_trajectory": "Trajectory near the static-moment threshold (Fig. 12)",
-}
-
 
 def _load_slice(args) -> dict:
     from . import case_inputs
@@ -150,6 +139,7 @@ def cmd_run(args) -> None:
     from . import case_inputs
     from .io import write_dataset
     from .studies import STUDY_FUNCTIONS
+    from .studies.catalog import study_catalog
 
     if args.study not in STUDY_FUNCTIONS:
         raise case_inputs.ConfigError(f"study {args.study!r}: must be one of {sorted(STUDY_FUNCTIONS)}")
@@ -165,7 +155,8 @@ def cmd_run(args) -> None:
             bar.message(msg)
 
         ds = func(slice_, progress=progress)
-    write_dataset(ds, args.out, title=TITLES[args.study], config_sha256=case_inputs.slice_sha256(slice_),
+    write_dataset(ds, args.out, title=study_catalog()[args.study].title,
+                  config_sha256=case_inputs.slice_sha256(slice_),
                   command=f"dualspin run {args.study} {args.case}")
     log.info("%s: wrote %s", label, args.out)
     _done(args, console.result_summary(ds))
@@ -309,10 +300,10 @@ def _one_line(text: str) -> str:
 
 
 def study_purposes() -> dict[str, str]:
-    """Every study the command runs, with its one-line purpose (:data:`TITLES`)."""
-    from .studies import STUDY_FUNCTIONS
+    """Every study the command runs, with its one-line purpose (its declared title)."""
+    from .studies.catalog import study_catalog
 
-    return {name: _one_line(TITLES.get(name, "")) for name in STUDY_FUNCTIONS}
+    return {name: _one_line(decl.title) for name, decl in study_catalog().items()}
 
 
 def kernel_purposes() -> dict[str, str]:

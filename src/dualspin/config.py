@@ -40,14 +40,12 @@ from .config_consistency import consistency_errors
 from .model import FIELD_SPECS, ParameterError
 from .strict_yaml import DuplicateKeyError, read_yaml
 
-__all__ = ["ConfigError", "load_config", "validate", "STUDIES", "default_schema_path",
+__all__ = ["ConfigError", "load_config", "validate", "default_schema_path",
            "BUDGET_UNITS"]
 
 #: Files read here, part of the source digest of every module that imports this one.
 __data_files__ = ("data/config.schema.yaml",)
 
-STUDIES = ("phase_trajectories", "equilibrium_branch", "eigenvalues", "calibration",
-           "projection_sequence", "threshold", "hopf", "critical_trajectory")
 INITIAL_STATE_UNITS = {"delta1": "angle", "delta2": "angle", "omega_eta": "rad s-1",
                        "omega_zeta": "rad s-1"}
 SETTING_UNITS = {"duration": "s", "sample_interval": "s", "max": "m s-1", "step": "m s-1",

@@ -37,7 +37,11 @@ import hashlib
 import importlib.util
 from pathlib import Path
 
-__all__ = ["module_file", "source_closure", "source_digest", "package_root"]
+__all__ = ["module_file", "source_closure", "source_digest", "package_root", "module_literal",
+           "NO_LITERAL"]
+
+#: What :func:`module_literal` returns for a module that does not assign the name.
+NO_LITERAL = object()
 
 
 def package_root(top: str) -> Path:
@@ -231,3 +235,24 @@ def source_digest(*modules: str, root: Path | None = None, extra: tuple[str, ...
     for item in extra:
         h.update(f"extra {item}\n".encode())
     return h.hexdigest()
+
+
+def module_literal(path: str | Path, name: str):
+    """The value of the top-level assignment ``name = <literal>`` in the module file
+    ``path``, read from its source (:func:`ast.literal_eval`) without importing it;
+    :data:`NO_LITERAL` when the module assigns no such name.
+
+    Raises :class:`ValueError` naming the file and the name when the value is not a
+    literal (a name, a call, an f-string).
+    """
+    path = Path(path)
+    tree, _ = _tree(path)
+    for node in tree.body:
+        targets = node.targets if isinstance(node, ast.Assign) else \
+            [node.target] if isinstance(node, ast.AnnAssign) and node.value else []
+        if any(isinstance(t, ast.Name) and t.id == name for t in targets):
+            try:
+                return ast.literal_eval(node.value)
+            except ValueError as exc:
+                raise ValueError(f"{path}: {name} must be a literal ({exc})") from None
+    return NO_LITERAL

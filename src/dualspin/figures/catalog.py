@@ -20,17 +20,19 @@ a dict from the figure's name to its fields,
 ``inputs`` lists the study outputs the figure reads, in order: every case of
 ``study``, or with ``figure`` only the cases whose ``figure`` key names one of those
 figures.  The figure is drawn when its first selection has a case.  Being a literal,
-the declaration is read from the source (:mod:`ast`): the workflow and the report
-learn every figure, its inputs and its caption without importing Matplotlib, and a new
-figure is one module (plus the ``figure`` keys of its cases in the configuration).
+the declaration is read from the source (:func:`dualspin.sources.module_literal`): the
+workflow and the report learn every figure, its inputs and its caption without
+importing Matplotlib, and a new figure is one module (plus the ``figure`` keys of its
+cases in the configuration).
 """
 
 from __future__ import annotations
 
-import ast
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+
+from ..sources import NO_LITERAL, module_literal
 
 __all__ = ["InputSelection", "FigureDeclaration", "DECLARATIONS_NAME", "read_declarations",
            "figure_catalog"]
@@ -133,19 +135,15 @@ def _declaration(path: Path, module: str, name: str, fields) -> FigureDeclaratio
 def read_declarations(path: str | Path, module: str) -> list[FigureDeclaration]:
     """The figures module ``module`` (its source file ``path``) declares; [] if none."""
     path = Path(path)
-    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
-    for node in tree.body:
-        targets = node.targets if isinstance(node, ast.Assign) else \
-            [node.target] if isinstance(node, ast.AnnAssign) and node.value else []
-        if any(isinstance(t, ast.Name) and t.id == DECLARATIONS_NAME for t in targets):
-            try:
-                value = ast.literal_eval(node.value)
-            except ValueError as exc:
-                raise _error(path, f"must be a literal ({exc})") from None
-            if not isinstance(value, dict):
-                raise _error(path, f"must be a dict of figure name -> fields, got {type(value)}")
-            return [_declaration(path, module, name, fields) for name, fields in value.items()]
-    return []
+    try:
+        value = module_literal(path, DECLARATIONS_NAME)
+    except ValueError as exc:
+        raise _error(path, f"must be a literal ({str(exc).rsplit('(', 1)[-1]}") from None
+    if value is NO_LITERAL:
+        return []
+    if not isinstance(value, dict):
+        raise _error(path, f"must be a dict of figure name -> fields, got {type(value)}")
+    return [_declaration(path, module, name, fields) for name, fields in value.items()]
 
 
 @lru_cache(maxsize=None)

@@ -19,10 +19,10 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .. import config as cfg
 from .. import reproduction
 from ..io import InputError, read_dataset
 from ..paper import paper_claims
+from ..studies.catalog import study_catalog
 from .markup import png_size
 
 __all__ = ["DatasetEntry", "ReportInputs", "load_inputs", "read_table", "created_time",
@@ -103,7 +103,7 @@ def units_of(ds: xr.Dataset, name: str) -> str:
 
 def _study_of(path: Path, ds: xr.Dataset) -> str:
     """The study of an output: its folder (``results/<study>/<case>.nc``), else its contents."""
-    if path.parent.name in cfg.STUDIES:
+    if path.parent.name in study_catalog():
         return path.parent.name
     checks = (("calibration", ("fitted", "residual")), ("hopf", ("hopf_density",)),
               ("projection_sequence", ("projection",)), ("threshold", ("critical",)),

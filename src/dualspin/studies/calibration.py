@@ -43,6 +43,15 @@ from .common import ClaimSet, per_element_units, reason_variable, rocket_system
 
 __all__ = ["calibrate", "table3_entries", "Table3Entry", "FitError"]
 
+#: This study, as the registry, the command line and the outputs name it
+#: (read from the source by :mod:`dualspin.studies.catalog`).
+STUDY_DECLARATION = {
+    "name": "calibration",
+    "runs": "calibrate",
+    "order": 3,
+    "title": "Calibration of omitted rocket parameters against Table 3",
+}
+
 
 class FitError(ParameterError):
     """A least-squares fit tried values of its free parameters outside the model's range."""

@@ -38,6 +38,15 @@ from .outcomes import DIVERGED, FAILED, NOT_INTEGRATED, REACHED_END
 
 __all__ = ["critical_trajectory"]
 
+#: This study, as the registry, the command line and the outputs name it
+#: (read from the source by :mod:`dualspin.studies.catalog`).
+STUDY_DECLARATION = {
+    "name": "critical_trajectory",
+    "runs": "critical_trajectory",
+    "order": 7,
+    "title": "Trajectory near the static-moment threshold (Fig. 12)",
+}
+
 #: Relative tolerance of the model's own threshold bracket.
 THRESHOLD_TOLERANCE = 1e-4
 

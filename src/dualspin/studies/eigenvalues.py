@@ -20,6 +20,15 @@ from .common import (DEG, NOT_FOUND, ClaimSet, find_equilibrium, parameters_from
 
 __all__ = ["equilibrium_eigenvalues"]
 
+#: This study, as the registry, the command line and the outputs name it
+#: (read from the source by :mod:`dualspin.studies.catalog`).
+STUDY_DECLARATION = {
+    "name": "eigenvalues",
+    "runs": "equilibrium_eigenvalues",
+    "order": 2,
+    "title": "Jacobian eigenvalues at the equilibrium under wind (Table 3)",
+}
+
 
 def equilibrium_eigenvalues(slice_: dict, progress=None) -> xr.Dataset:
     """Equilibrium, eigenvalues, modes and classification for one wind case.

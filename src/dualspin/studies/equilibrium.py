@@ -25,6 +25,15 @@ from .common import (DEG, NOT_FOUND, ClaimSet, branch_eigenvalues, follow_branch
 
 __all__ = ["equilibrium_branch", "line_through_origin"]
 
+#: This study, as the registry, the command line and the outputs name it
+#: (read from the source by :mod:`dualspin.studies.catalog`).
+STUDY_DECLARATION = {
+    "name": "equilibrium_branch",
+    "runs": "equilibrium_branch",
+    "order": 1,
+    "title": "Equilibrium of the angular motion versus wind speed (Fig. 4)",
+}
+
 # The response counts as "about linear" when the departure from the straight line
 # stays below this fraction of the largest offset along the branch.
 LINEARITY_FRACTION = 0.02

@@ -50,6 +50,16 @@ from .outcomes import DIVERGED, FAILED
 
 __all__ = ["hopf_study"]
 
+#: This study, as the registry, the command line and the outputs name it
+#: (read from the source by :mod:`dualspin.studies.catalog`).
+STUDY_DECLARATION = {
+    "name": "hopf",
+    "runs": "hopf_study",
+    "order": 6,
+    "title": ("Hopf bifurcation in air density: equilibrium branch, Lyapunov coefficient, "
+              "cycles"),
+}
+
 #: Dense sampling of the Fig. 7 portrait and of the long run [s].
 PORTRAIT_DT, LONG_DT = 0.001, 0.02
 #: Window at the end of the long run over which its amplitude is measured [s].

@@ -37,6 +37,15 @@ from .outcomes import DIVERGED, FAILED
 
 __all__ = ["phase_trajectories"]
 
+#: This study, as the registry, the command line and the outputs name it
+#: (read from the source by :mod:`dualspin.studies.catalog`).
+STUDY_DECLARATION = {
+    "name": "phase_trajectories",
+    "runs": "phase_trajectories",
+    "order": 0,
+    "title": "Phase trajectories of the angular motion under steady wind (Fig. 3)",
+}
+
 
 def phase_trajectories(slice_: dict, progress=None) -> xr.Dataset:
     """Integrate the no-wind reference and every wind set of the case."""

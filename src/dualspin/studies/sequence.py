@@ -45,6 +45,15 @@ from .common import (DEG, ClaimSet, attrs, case_parameters, field_attrs, paramet
 
 __all__ = ["projection_sequence_study"]
 
+#: This study, as the registry, the command line and the outputs name it
+#: (read from the source by :mod:`dualspin.studies.catalog`).
+STUDY_DECLARATION = {
+    "name": "projection_sequence",
+    "runs": "projection_sequence_study",
+    "order": 4,
+    "title": "Phase trajectory projection sequence over one parameter (Figs. 6, 8-11)",
+}
+
 #: The Poincaré section of each projected angle: its own rate, crossed downwards.
 SECTIONS = {"delta1": rocket_delta1_rate_compiled, "delta2": rocket_delta2_rate_compiled}
 #: Poincaré crossings kept per trajectory.

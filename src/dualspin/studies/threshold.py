@@ -37,6 +37,15 @@ from .common import (ClaimSet, attrs, case_parameters, per_element_units, rocket
 
 __all__ = ["threshold_study"]
 
+#: This study, as the registry, the command line and the outputs name it
+#: (read from the source by :mod:`dualspin.studies.catalog`).
+STUDY_DECLARATION = {
+    "name": "threshold",
+    "runs": "threshold_study",
+    "order": 5,
+    "title": "Critical parameter values for divergence of the angular motion (section 4.4)",
+}
+
 
 def _label(variant: dict) -> str:
     fixed = case_inputs.overrides(variant.get("fixed"))

@@ -1,0 +1,84 @@
+"""What each study is, read from the module that runs it, without importing it.
+
+A study module declares itself in one module-level literal, ``STUDY_DECLARATION``:
+
+.. code-block:: python
+
+    STUDY_DECLARATION = {
+        "name": "eigenvalues",                    # the study's key in the configuration
+        "runs": "equilibrium_eigenvalues",        # the function, (slice) -> xarray.Dataset
+        "order": 3,                               # its place in listings
+        "title": "Jacobian eigenvalues at the equilibrium under wind (Table 3)",
+    }
+
+The title becomes the ``title`` attribute of every NetCDF file the study writes and its
+line in ``dualspin run --help``.  Being a literal, the declaration is read from the
+source (:func:`dualspin.sources.module_literal`): the registry of studies, the command
+line and the report learn every study without importing NumPy, SciPy or Numba, and a
+study declared without a title is refused when the registry is built, before any study
+runs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from ..sources import NO_LITERAL, module_literal
+
+__all__ = ["StudyDeclaration", "DECLARATION_NAME", "read_study_declaration", "study_catalog"]
+
+#: The name of the literal a study module declares itself in.
+DECLARATION_NAME = "STUDY_DECLARATION"
+
+_FIELDS = ("name", "runs", "order", "title")
+
+
+@dataclass(frozen=True)
+class StudyDeclaration:
+    """One study: where it runs and how its outputs are titled."""
+
+    name: str
+    module: str          # dotted name of the module that runs it
+    runs: str            # the function's name in it: (config slice) -> xarray.Dataset
+    order: float
+    title: str           # the NetCDF title of its outputs, one line
+
+
+def read_study_declaration(path: str | Path, module: str) -> StudyDeclaration | None:
+    """The study module ``module`` (source file ``path``) declares, or None."""
+    path = Path(path)
+    value = module_literal(path, DECLARATION_NAME)
+    if value is NO_LITERAL:
+        return None
+    if not isinstance(value, dict) or sorted(value) != sorted(_FIELDS):
+        raise ValueError(f"{path}: {DECLARATION_NAME} must be a dict with exactly the keys "
+                         f"{list(_FIELDS)}, got {value!r}")
+    text = [key for key in ("name", "runs", "title") if not (isinstance(value[key], str)
+                                                             and value[key].strip())]
+    if text or not isinstance(value["order"], int | float):
+        raise ValueError(f"{path}: {DECLARATION_NAME}: {text or ['order']} must be "
+                         f"{'non-empty strings' if text else 'a number'}, got {value!r}")
+    return StudyDeclaration(value["name"], module, value["runs"], float(value["order"]),
+                            " ".join(value["title"].split()))
+
+
+@lru_cache(maxsize=None)
+def study_catalog(package_dir: str | None = None) -> dict[str, StudyDeclaration]:
+    """Every study the modules of the studies package declare, in their declared order.
+
+    ``package_dir`` defaults to this package's directory.  Raises :class:`ValueError`
+    naming both modules when two declare the same study.
+    """
+    folder = Path(package_dir) if package_dir else Path(__file__).resolve().parent
+    found: dict[str, StudyDeclaration] = {}
+    for path in sorted(folder.glob("*.py")):
+        decl = read_study_declaration(path, f"{__package__}.{path.stem}")
+        if decl is None:
+            continue
+        if decl.name in found:
+            raise ValueError(f"study {decl.name!r} declared twice: in {found[decl.name].module} "
+                             f"and {decl.module}")
+        found[decl.name] = decl
+    return dict(sorted(found.items(), key=lambda item: (item[1].order, item[0])))
