@@ -22,8 +22,8 @@ machine, one job using both cores: DOP853 at ``rtol = 1e-10`` takes 25–50 µs 
 time per trajectory-second of the rocket model (26–54 accepted steps per second of
 simulated time) and up to 85 µs with a busy machine; a dense-output sample 0.12 µs; a
 Newton point of an equilibrium branch 0.5–0.7 ms; a step of the cycle continuation
-(shooting with the variational equations, SciPy) 1.5 s.  The constants round these
-up.
+(shooting with the variational equations, compiled) about 0.04 s.  The constants round
+these up.
 
 The counts are upper bounds on what the studies do, under these assumptions:
 no trajectory stops early (divergent ones do, and cost less); the threshold ladder
