@@ -27,6 +27,7 @@ import xarray as xr
 
 from ..io import flag_codes, scalar_value
 from . import legend, style
+from .inputs import input_error, require_variables
 from .labels import axis_label, paper_value, unit_text
 from .quantity import DEGREE, duration_units, quantity
 
@@ -207,9 +208,9 @@ def critical_trajectory(datasets: list[xr.Dataset], out_base: str | os.PathLike)
     """
     who = "critical_trajectory"
     if not datasets:
-        raise style.input_error(who, "no datasets given (need at least one)")
+        raise input_error(who, "no datasets given (need at least one)")
     for k, ds in enumerate(datasets):
-        style.require_variables(ds, REQUIRED, who, f"dataset {k}")
+        require_variables(ds, REQUIRED, who, f"dataset {k}")
     rows = [(ds["time"].values.astype(float), run,
              {"angle": ds["delta1"].attrs.get("units", DEGREE),
               "time": duration_units(ds["time"].attrs.get("units"))})

@@ -22,6 +22,7 @@ import numpy as np
 import xarray as xr
 
 from . import legend, style
+from .inputs import input_error, require_variables
 from .labels import axis_label, unit_text
 from .quantity import DEGREE, quantity
 
@@ -139,16 +140,16 @@ def _draw_panel(ax, fp: str, group: list[xr.Dataset]) -> None:
 def _validate(datasets: list[xr.Dataset]) -> None:
     """Raise an input error unless ``datasets`` are equilibrium branches, one per (FP, component)."""
     if not datasets:
-        raise style.input_error("equilibrium_branches", "no datasets given (need at least one)")
+        raise input_error("equilibrium_branches", "no datasets given (need at least one)")
     seen = set()
     for k, ds in enumerate(datasets):
-        style.require_variables(ds, REQUIRED, "equilibrium_branches", f"dataset {k}")
+        require_variables(ds, REQUIRED, "equilibrium_branches", f"dataset {k}")
         key = (ds.attrs["feature_point"], ds.attrs["wind_component"])
         if key[1] not in COMPONENTS:
-            raise style.input_error("equilibrium_branches", f"dataset {k} has wind_component "
+            raise input_error("equilibrium_branches", f"dataset {k} has wind_component "
                                     f"{key[1]!r}; expected one of {sorted(COMPONENTS)}", ds)
         if key in seen:
-            raise style.input_error("equilibrium_branches", f"two datasets for {key[0]} {key[1]}", ds)
+            raise input_error("equilibrium_branches", f"two datasets for {key[0]} {key[1]}", ds)
         seen.add(key)
 
 

@@ -28,6 +28,7 @@ from matplotlib.lines import Line2D
 
 from ..io import scalar_value
 from . import legend, style
+from .inputs import input_error, require_variables
 from .labels import axis_label, case_wind, paper_value
 from .phase import wind_label
 from .quantity import DEGREE, quantity, times_ten
@@ -88,11 +89,11 @@ def case_label(ds: xr.Dataset) -> str:
 
 def _validate_analysis(datasets: list[xr.Dataset], who: str) -> None:
     if not datasets:
-        raise style.input_error(who, "no datasets given (need at least one hopf analysis)")
+        raise input_error(who, "no datasets given (need at least one hopf analysis)")
     for k, ds in enumerate(datasets):
-        style.require_variables(ds, ANALYSIS_REQUIRED, who, f"dataset {k}")
+        require_variables(ds, ANALYSIS_REQUIRED, who, f"dataset {k}")
         if "density" not in ds["eig_real"].dims:
-            raise style.input_error(who, f"dataset {k}: eig_real must be over density, "
+            raise input_error(who, f"dataset {k}: eig_real must be over density, "
                                     f"has dims {ds['eig_real'].dims}", ds)
 
 

@@ -22,6 +22,7 @@ import xarray as xr
 from matplotlib.lines import Line2D
 
 from . import legend, style
+from .inputs import input_error, require_variables
 from .labels import axis_label
 from ..io import flag_codes
 from .quantity import DEGREE, duration_units, with_unit
@@ -158,11 +159,11 @@ def _marks_legend(fig, axes, any_failed: bool, reference: str | None) -> None:
 def _validate(datasets: list[xr.Dataset]) -> None:
     """Raise an input error unless ``datasets`` is a non-empty list of phase-trajectory sets."""
     if not datasets:
-        raise style.input_error("phase_portraits", "no datasets given (need at least one)")
+        raise input_error("phase_portraits", "no datasets given (need at least one)")
     for k, ds in enumerate(datasets):
-        style.require_variables(ds, REQUIRED, "phase_portraits", f"dataset {k}")
+        require_variables(ds, REQUIRED, "phase_portraits", f"dataset {k}")
         if ds.sizes["run"] == 0:
-            raise style.input_error("phase_portraits", f"dataset {k} has no runs", ds)
+            raise input_error("phase_portraits", f"dataset {k} has no runs", ds)
 
 
 def phase_portraits(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:

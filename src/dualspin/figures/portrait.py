@@ -19,6 +19,7 @@ import xarray as xr
 
 from ..io import scalar_value
 from . import legend, style
+from .inputs import input_error, require_variables
 from .hopf import case_label
 from .labels import axis_label, paper_value
 from .quantity import DEGREE, duration_units, quantity
@@ -56,13 +57,13 @@ LONG_RUN_HEIGHT = 2.2       # [inch], bottom row
 
 def _portrait_dataset(datasets: list[xr.Dataset], who: str) -> xr.Dataset:
     if not datasets:
-        raise style.input_error(who, "no datasets given (need a hopf analysis with a portrait)")
+        raise input_error(who, "no datasets given (need a hopf analysis with a portrait)")
     for ds in datasets:
         if "portrait_delta1" in ds.variables:
-            style.require_variables(ds, PORTRAIT_REQUIRED, who,
+            require_variables(ds, PORTRAIT_REQUIRED, who,
                                     f"dataset {ds.attrs.get('case', '?')}")
             return ds
-    raise style.input_error(who, f"none of the {len(datasets)} datasets has a portrait "
+    raise input_error(who, f"none of the {len(datasets)} datasets has a portrait "
                             "(portrait_delta1 over portrait_time)")
 
 

@@ -1,5 +1,5 @@
-"""The publication style shared by every figure, the figure output, and input checks
-(those of :mod:`dualspin.figures.inputs`).
+"""The publication style shared by every figure, and the figure output (the input checks
+are :mod:`dualspin.figures.inputs`).
 
 Figures are built on :class:`matplotlib.figure.Figure` with an Agg canvas, so they
 never touch pyplot's global state or the interactive backend.  Sizes are for a
@@ -20,11 +20,9 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ..io import atomic_path
-from .inputs import input_error, require_variables
 
 __all__ = ["COLUMN_WIDTH", "PAGE_WIDTH", "OKABE_ITO", "REFERENCE_GREY", "RC", "styled",
-           "new_figure", "panel_label", "save", "feature_point_key", "input_error",
-           "require_variables"]
+           "new_figure", "panel_label", "save", "feature_point_key"]
 
 #: Width of one journal column and of the full page [inch].
 COLUMN_WIDTH = 3.5
