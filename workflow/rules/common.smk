@@ -70,7 +70,7 @@ def study_outputs(study):
 
 
 def all_study_outputs():
-    return [path for study in dualspin_config.STUDIES for path in study_outputs(study)]
+    return [path for study in STUDY_FUNCTIONS for path in study_outputs(study)]
 
 
 # -- configuration slices ------------------------------------------------------------

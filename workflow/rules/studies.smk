@@ -6,7 +6,7 @@
 
 
 wildcard_constraints:
-    study="|".join(dualspin_config.STUDIES),
+    study="|".join(STUDY_FUNCTIONS),
     case="[A-Za-z0-9][A-Za-z0-9_-]*",
     kernel="|".join(KERNELS),
     code="[0-9a-f]+",
