@@ -20,12 +20,20 @@ def test_a_declaration_is_read_without_importing_its_module(tmp_path):
     assert (decl.name, decl.module, decl.runs, decl.order) == ("drift", "pkg.drift",
                                                                "drift_study", 9.0)
     assert decl.title == "Drift of the axis"           # one line, as a NetCDF title
+    assert dict(decl.setting_units) == {}
+    with_units = read_study_declaration(
+        _module(tmp_path, "timed", dict(DECL, setting_units={"duration": "s"})), "pkg.timed")
+    assert dict(with_units.setting_units) == {"duration": "s"}
+    with pytest.raises(TypeError):
+        with_units.setting_units["duration"] = "min"   # the catalog is shared: read-only
     (tmp_path / "helpers.py").write_text("X = 1\n")
     assert read_study_declaration(tmp_path / "helpers.py", "pkg.helpers") is None
 
 
 @pytest.mark.parametrize("declaration, message", [
-    ({k: v for k, v in DECL.items() if k != "title"}, r"exactly the keys \['name', 'runs', "),
+    ({k: v for k, v in DECL.items() if k != "title"}, r"with the keys \['name', 'runs', "),
+    (dict(DECL, colour="red"), r"and optionally \['setting_units'\]"),
+    (dict(DECL, setting_units={"duration": 7}), "'setting_units' must map setting names"),
     (dict(DECL, title="  "), r"\['title'\] must be non-empty strings"),
     (dict(DECL, order="first"), r"\['order'\] must be a number"),
 ])
@@ -56,3 +64,23 @@ def test_every_study_of_the_package_is_declared_by_the_module_that_runs_it():
         function = STUDY_FUNCTIONS[name]
         assert function.__module__ == decl.module and function.__name__ == decl.runs
         assert decl.title and "\n" not in decl.title
+
+
+def test_a_setting_is_checked_in_the_unit_its_study_declares():
+    import copy
+
+    from conftest import ROOT
+
+    from dualspin import config as cfg
+
+    base = cfg.load_config(ROOT / "config" / "config.yaml")
+    for study, key, wrong in (("threshold", "end_time", "min"),
+                              ("hopf", "portrait_density", "g cm-3"),
+                              ("projection_sequence", "settle_tolerance", "rad")):
+        unit = study_catalog()[study].setting_units[key]
+        broken = copy.deepcopy(base)
+        broken["studies"][study][key]["unit"] = wrong
+        with pytest.raises(cfg.ConfigError) as err:
+            cfg.validate(broken)
+        assert (f"config key 'studies.{study}.{key}.unit' = {wrong!r}: must be {unit!r}"
+                in str(err.value))

@@ -39,6 +39,7 @@ from .case_inputs import ANGLE_UNITS, ConfigError, initial_state, overrides, par
 from .config_consistency import consistency_errors
 from .model import FIELD_SPECS, ParameterError
 from .strict_yaml import DuplicateKeyError, read_yaml
+from .studies.catalog import study_catalog
 
 __all__ = ["ConfigError", "load_config", "validate", "default_schema_path",
            "BUDGET_UNITS"]
@@ -48,11 +49,6 @@ __data_files__ = ("data/config.schema.yaml",)
 
 INITIAL_STATE_UNITS = {"delta1": "angle", "delta2": "angle", "omega_eta": "rad s-1",
                        "omega_zeta": "rad s-1"}
-SETTING_UNITS = {"duration": "s", "sample_interval": "s", "max": "m s-1", "step": "m s-1",
-                 "transient": "s", "settle_tolerance": "deg", "end_time": "s", "max_end_time": "s",
-                 "portrait_density": "kg m-3", "protocol_duration": "s", "protocol_transient": "s",
-                 "protocol_sample_interval": "s",
-                 "long_duration": "s"}
 #: Units of the ``budget`` keys (see :mod:`dualspin.cost`).
 BUDGET_UNITS = {"max_job_time": "s", "max_total_time": "s", "max_job_memory": "GiB"}
 
@@ -127,7 +123,8 @@ def _unit_error(path: tuple, entry: dict, unit: str) -> list[str]:
 
 def _unit_errors(config: dict) -> list[str]:
     """Every entry in the unit its key expects: the model's fields in
-    :data:`~dualspin.model.FIELD_SPECS` units, the settings in :data:`SETTING_UNITS`."""
+    :data:`~dualspin.model.FIELD_SPECS` units, the settings in the units their study
+    declares."""
     errors = []
     for name, entry in config.get("rocket", {}).items():
         errors += _unit_error(("rocket", name), entry, FIELD_SPECS[name].unit)
@@ -160,19 +157,22 @@ def _initial_state_unit_errors(name: str, entry: dict) -> list[str]:
 
 def _study_unit_errors(study: str, block: dict) -> list[str]:
     """A study's settings, its Hopf branch and its cases' settings, ``fixed`` values and
-    sweeps (their variants' too) in their units."""
+    sweeps (their variants' too) in their units; the units of the settings are those the
+    study declares (:mod:`dualspin.studies.catalog`)."""
+    declared = study_catalog().get(study)
+    units = declared.setting_units if declared is not None else {}
     errors = []
     for key, entry in block.items():
-        if key in SETTING_UNITS:
-            errors += _unit_error(("studies", study, key), entry, SETTING_UNITS[key])
+        if key in units:
+            errors += _unit_error(("studies", study, key), entry, units[key])
     if study == "hopf" and "branch" in block:
         errors += _unit_error(("studies", study, "branch"), block["branch"],
                               FIELD_SPECS["density"].unit)
     for case, spec in block.get("cases", {}).items():
         path = ("studies", study, "cases", case)
         for key, entry in spec.items():
-            if key in SETTING_UNITS and isinstance(entry, dict):
-                errors += _unit_error(path + (key,), entry, SETTING_UNITS[key])
+            if key in units and isinstance(entry, dict):
+                errors += _unit_error(path + (key,), entry, units[key])
         parts = [(path, spec)] + [(path + ("variants", i), v)
                                   for i, v in enumerate(spec.get("variants", []))]
         for where, part in parts:

@@ -9,10 +9,14 @@ A study module declares itself in one module-level literal, ``STUDY_DECLARATION`
         "runs": "equilibrium_eigenvalues",        # the function, (slice) -> xarray.Dataset
         "order": 3,                               # its place in listings
         "title": "Jacobian eigenvalues at the equilibrium under wind (Table 3)",
+        "setting_units": {},                      # optional: see below
     }
 
-The title becomes the ``title`` attribute of every NetCDF file the study writes and its
-line in ``dualspin run --help``.  Being a literal, the declaration is read from the
+``setting_units`` names the unit of each setting of the study's block or of its cases
+that is a ``{value, unit}`` quantity (``{"duration": "s"}``); the configuration's
+validation requires those units (:func:`dualspin.config.validate`).  The title becomes
+the ``title`` attribute of every NetCDF file the study writes and its line in
+``dualspin run --help``.  Being a literal, the declaration is read from the
 source (:func:`dualspin.sources.module_literal`): the registry of studies, the command
 line and the report learn every study without importing NumPy, SciPy or Numba, and a
 study declared without a title is refused when the registry is built, before any study
@@ -21,9 +25,11 @@ runs.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
+from types import MappingProxyType
 
 from ..sources import NO_LITERAL, module_literal
 
@@ -33,6 +39,7 @@ __all__ = ["StudyDeclaration", "DECLARATION_NAME", "read_study_declaration", "st
 DECLARATION_NAME = "STUDY_DECLARATION"
 
 _FIELDS = ("name", "runs", "order", "title")
+_OPTIONAL = ("setting_units",)
 
 
 @dataclass(frozen=True)
@@ -44,6 +51,7 @@ class StudyDeclaration:
     runs: str            # the function's name in it: (config slice) -> xarray.Dataset
     order: float
     title: str           # the NetCDF title of its outputs, one line
+    setting_units: Mapping[str, str] = field(default_factory=dict)   # setting -> unit
 
 
 def read_study_declaration(path: str | Path, module: str) -> StudyDeclaration | None:
@@ -52,16 +60,21 @@ def read_study_declaration(path: str | Path, module: str) -> StudyDeclaration | 
     value = module_literal(path, DECLARATION_NAME)
     if value is NO_LITERAL:
         return None
-    if not isinstance(value, dict) or sorted(value) != sorted(_FIELDS):
-        raise ValueError(f"{path}: {DECLARATION_NAME} must be a dict with exactly the keys "
-                         f"{list(_FIELDS)}, got {value!r}")
+    if not isinstance(value, dict) or not set(_FIELDS) <= set(value) <= set(_FIELDS + _OPTIONAL):
+        raise ValueError(f"{path}: {DECLARATION_NAME} must be a dict with the keys "
+                         f"{list(_FIELDS)} (and optionally {list(_OPTIONAL)}), got {value!r}")
+    units = value.get("setting_units", {})
+    if not (isinstance(units, dict) and all(isinstance(k, str) and isinstance(u, str)
+                                            for k, u in units.items())):
+        raise ValueError(f"{path}: {DECLARATION_NAME}: 'setting_units' must map setting "
+                         f"names to unit strings, got {units!r}")
     text = [key for key in ("name", "runs", "title") if not (isinstance(value[key], str)
                                                              and value[key].strip())]
     if text or not isinstance(value["order"], int | float):
         raise ValueError(f"{path}: {DECLARATION_NAME}: {text or ['order']} must be "
                          f"{'non-empty strings' if text else 'a number'}, got {value!r}")
     return StudyDeclaration(value["name"], module, value["runs"], float(value["order"]),
-                            " ".join(value["title"].split()))
+                            " ".join(value["title"].split()), MappingProxyType(dict(units)))
 
 
 @lru_cache(maxsize=None)

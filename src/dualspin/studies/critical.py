@@ -45,6 +45,7 @@ STUDY_DECLARATION = {
     "runs": "critical_trajectory",
     "order": 7,
     "title": "Trajectory near the static-moment threshold (Fig. 12)",
+    "setting_units": {"duration": "s", "sample_interval": "s"},
 }
 
 #: Relative tolerance of the model's own threshold bracket.

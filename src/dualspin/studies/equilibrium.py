@@ -32,6 +32,7 @@ STUDY_DECLARATION = {
     "runs": "equilibrium_branch",
     "order": 1,
     "title": "Equilibrium of the angular motion versus wind speed (Fig. 4)",
+    "setting_units": {"max": "m s-1", "step": "m s-1"},
 }
 
 # The response counts as "about linear" when the departure from the straight line

@@ -58,6 +58,9 @@ STUDY_DECLARATION = {
     "order": 6,
     "title": ("Hopf bifurcation in air density: equilibrium branch, Lyapunov coefficient, "
               "cycles"),
+    "setting_units": {"portrait_density": "kg m-3", "protocol_duration": "s",
+                      "protocol_transient": "s", "protocol_sample_interval": "s",
+                      "long_duration": "s"},
 }
 
 #: Dense sampling of the Fig. 7 portrait and of the long run [s].

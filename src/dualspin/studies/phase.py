@@ -44,6 +44,7 @@ STUDY_DECLARATION = {
     "runs": "phase_trajectories",
     "order": 0,
     "title": "Phase trajectories of the angular motion under steady wind (Fig. 3)",
+    "setting_units": {"duration": "s", "sample_interval": "s"},
 }
 
 

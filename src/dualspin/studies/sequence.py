@@ -52,6 +52,8 @@ STUDY_DECLARATION = {
     "runs": "projection_sequence_study",
     "order": 4,
     "title": "Phase trajectory projection sequence over one parameter (Figs. 6, 8-11)",
+    "setting_units": {"duration": "s", "transient": "s", "sample_interval": "s",
+                      "settle_tolerance": "deg"},
 }
 
 #: The Poincaré section of each projected angle: its own rate, crossed downwards.

@@ -44,6 +44,7 @@ STUDY_DECLARATION = {
     "runs": "threshold_study",
     "order": 5,
     "title": "Critical parameter values for divergence of the angular motion (section 4.4)",
+    "setting_units": {"end_time": "s", "max_end_time": "s"},
 }
 
 
