@@ -111,5 +111,11 @@ class LazyRegistry(MutableMapping):
             raise KeyError(f"{self._what} {key!r}: must be one of {sorted(self._entries)}")
         return self._entries[key][0]
 
+    def attributes(self) -> dict[str, str]:
+        """``{attribute: submodule}`` of the entries: the mapping :func:`package_getattr`
+        takes, for a package whose registry values live in its own submodules."""
+        return {attribute: module.rsplit(".", 1)[1]
+                for module, attribute in self._entries.values()}
+
     def __repr__(self) -> str:
         return f"LazyRegistry({self._what}: {', '.join(self._entries)})"

@@ -38,7 +38,7 @@ import importlib.util
 from pathlib import Path
 
 __all__ = ["module_file", "source_closure", "source_digest", "package_root", "module_literal",
-           "NO_LITERAL"]
+           "NO_LITERAL", "declared_in_package"]
 
 #: What :func:`module_literal` returns for a module that does not assign the name.
 NO_LITERAL = object()
@@ -256,3 +256,23 @@ def module_literal(path: str | Path, name: str):
             except ValueError as exc:
                 raise ValueError(f"{path}: {name} must be a literal ({exc})") from None
     return NO_LITERAL
+
+
+def declared_in_package(folder: str | Path, package: str, read, what: str) -> dict:
+    """``{name: declaration}`` of what the modules of a package declare, by declared order.
+
+    ``read(path, module)`` gives the declarations of one module file (each with ``name``,
+    ``order`` and ``module``), read from its source; every ``*.py`` of ``folder`` (the
+    package ``package``) is read, in file-name order.  The result is sorted by ``(order,
+    name)``.  Raises :class:`ValueError` naming both modules when two declare one name
+    (``what`` says of what: "figure", "study").
+    """
+    found: dict = {}
+    for path in sorted(Path(folder).glob("*.py")):
+        module = package if path.stem == "__init__" else f"{package}.{path.stem}"
+        for decl in read(path, module):
+            if decl.name in found:
+                raise ValueError(f"{what} {decl.name!r} declared twice: in "
+                                 f"{found[decl.name].module} and {module}")
+            found[decl.name] = decl
+    return dict(sorted(found.items(), key=lambda item: (item[1].order, item[0])))

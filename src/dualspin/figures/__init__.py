@@ -19,7 +19,7 @@ from .catalog import figure_catalog
 FIGURES = LazyRegistry("figure", {name: (decl.module, decl.draws)
                                   for name, decl in figure_catalog().items()})
 
-_WHERE = {decl.draws: decl.module.rsplit(".", 1)[1] for decl in figure_catalog().values()}
+_WHERE = FIGURES.attributes()
 
 __all__ = ["FIGURES", *_WHERE]
 

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-from ..sources import NO_LITERAL, module_literal
+from ..sources import NO_LITERAL, declared_in_package, module_literal
 
 __all__ = ["InputSelection", "FigureDeclaration", "DECLARATIONS_NAME", "read_declarations",
            "figure_catalog"]
@@ -135,10 +135,7 @@ def _declaration(path: Path, module: str, name: str, fields) -> FigureDeclaratio
 def read_declarations(path: str | Path, module: str) -> list[FigureDeclaration]:
     """The figures module ``module`` (its source file ``path``) declares; [] if none."""
     path = Path(path)
-    try:
-        value = module_literal(path, DECLARATIONS_NAME)
-    except ValueError as exc:
-        raise _error(path, f"must be a literal ({str(exc).rsplit('(', 1)[-1]}") from None
+    value = module_literal(path, DECLARATIONS_NAME)
     if value is NO_LITERAL:
         return []
     if not isinstance(value, dict):
@@ -154,12 +151,4 @@ def figure_catalog(package_dir: str | None = None) -> dict[str, FigureDeclaratio
     naming the files when two modules declare the same figure.
     """
     folder = Path(package_dir) if package_dir else Path(__file__).resolve().parent
-    found: dict[str, FigureDeclaration] = {}
-    for path in sorted(folder.glob("*.py")):
-        module = f"{__package__}.{path.stem}" if path.stem != "__init__" else __package__
-        for decl in read_declarations(path, module):
-            if decl.name in found:
-                raise ValueError(f"figure {decl.name!r} declared twice: in "
-                                 f"{found[decl.name].module} and {module}")
-            found[decl.name] = decl
-    return dict(sorted(found.items(), key=lambda item: (item[1].order, item[0])))
+    return declared_in_package(folder, __package__, read_declarations, "figure")

@@ -19,7 +19,7 @@ from .catalog import study_catalog
 STUDY_FUNCTIONS = LazyRegistry("study", {name: (decl.module, decl.runs)
                                          for name, decl in study_catalog().items()})
 
-_WHERE = {decl.runs: decl.module.rsplit(".", 1)[1] for decl in study_catalog().values()}
+_WHERE = STUDY_FUNCTIONS.attributes()
 
 __all__ = ["STUDY_FUNCTIONS", *_WHERE]
 

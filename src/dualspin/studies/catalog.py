@@ -31,7 +31,7 @@ from functools import lru_cache
 from pathlib import Path
 from types import MappingProxyType
 
-from ..sources import NO_LITERAL, module_literal
+from ..sources import NO_LITERAL, declared_in_package, module_literal
 
 __all__ = ["StudyDeclaration", "DECLARATION_NAME", "read_study_declaration", "study_catalog"]
 
@@ -85,13 +85,9 @@ def study_catalog(package_dir: str | None = None) -> dict[str, StudyDeclaration]
     naming both modules when two declare the same study.
     """
     folder = Path(package_dir) if package_dir else Path(__file__).resolve().parent
-    found: dict[str, StudyDeclaration] = {}
-    for path in sorted(folder.glob("*.py")):
-        decl = read_study_declaration(path, f"{__package__}.{path.stem}")
-        if decl is None:
-            continue
-        if decl.name in found:
-            raise ValueError(f"study {decl.name!r} declared twice: in {found[decl.name].module} "
-                             f"and {decl.module}")
-        found[decl.name] = decl
-    return dict(sorted(found.items(), key=lambda item: (item[1].order, item[0])))
+    return declared_in_package(folder, __package__, _declared_study, "study")
+
+
+def _declared_study(path: Path, module: str) -> list[StudyDeclaration]:
+    decl = read_study_declaration(path, module)
+    return [decl] if decl is not None else []
