@@ -262,8 +262,11 @@ def lyapunov_coefficient(system: System, p: Any, x: np.ndarray, lam: complex,
         k = 1 + int(np.argmin(inner))
         trunc = float(inner[k - 1])
     # Rounding in the differences grows as r/h²; r from the deviations at the smaller steps.
+    # One deviation is one sample of that noise, and the noise at step h_k can be several
+    # times what it predicts (a Bautin point in rotated coordinates: 1.3e-6 at h = 1e-5,
+    # 6.5e-8 at h = 1e-4 where r/h² gives 1.3e-8): hence the factor 10.
     r = max(abs(vals[j] - vals[k]) * steps[j] ** 2 for j in range(k + 1, steps.size))
-    rounding = 3.0 * r / steps[k] ** 2
+    rounding = 10.0 * r / steps[k] ** 2
     l1 = float(vals[k])
     others = np.delete(sp.eigenvalues, sp.critical)
     sep = float(np.min(np.abs(others - sp.eigenvalues[sp.critical]))) if others.size else np.inf
