@@ -183,14 +183,14 @@ def test_run_help_explains_the_log_and_the_progress_bar(capsys):
 def test_kernels_readies_one_driver_and_writes_its_stamp(tmp_path, capsys):
     from dualspin.studies.kernels import KERNELS
 
-    stamp = tmp_path / "kernels" / "rocket.txt"
-    assert main(["kernels", "rocket", "--out", str(stamp), "--log", str(tmp_path / "k.log")]) == 0
+    stamp = tmp_path / "kernels" / "rocket4.txt"
+    assert main(["kernels", "rocket4", "--out", str(stamp), "--log", str(tmp_path / "k.log")]) == 0
     out = capsys.readouterr().out.strip()
-    assert out.startswith(f"kernels/rocket: {stamp}, ") and out.endswith(" s"), out
+    assert out.startswith(f"kernels/rocket4: {stamp}, ") and out.endswith(" s"), out
     assert any(how in out for how in ("compiled (", "loaded from the cache (", "ready")), out
     lines = dict(line.split(": ", 1) for line in stamp.read_text().splitlines())
-    assert lines["kernel"] == "rocket"
-    assert lines["driver"] == KERNELS["rocket"].describe()
+    assert lines["kernel"] == "rocket4"
+    assert lines["driver"] == KERNELS["rocket4"].describe()
     assert lines["warm-up"] in out
 
 
@@ -199,7 +199,7 @@ def test_an_unknown_kernel_is_a_one_line_error_and_writes_nothing(tmp_path, caps
     code, err = cli(["kernels", "nope", "--out", str(stamp)], capsys)
     assert code == 2
     assert_one_paragraph(err, "dualspin kernels nope: error: kernel 'nope': must be one of "
-                              "rocket, rocket_section_delta1")
+                              "rocket4, rocket4_section_delta1")
     assert not stamp.exists()
 
 

@@ -76,7 +76,7 @@ def test_where_a_study_or_figure_lives_is_known_without_importing_it():
                  "result = [FIGURES.module('fig6'), STUDY_FUNCTIONS.module('hopf'), list(FIGURES)]")
     fig6, hopf, figures = out["result"]
     assert (fig6, hopf) == ("dualspin.figures.sequences", "dualspin.studies.hopf")
-    assert figures[:3] == ["fig3", "fig4", "table3"] and len(figures) == 11
+    assert figures[:3] == ["fig3", "fig4", "table3"] and len(figures) == 12
     assert out["heavy"] == []
 
 
@@ -130,5 +130,5 @@ def test_a_literal_the_estimate_cannot_read_is_named(tmp_path):
 def test_the_workflow_reads_the_driver_registry_without_numpy():
     out = _fresh("from dualspin.studies.kernels import KERNELS, kernels_for\n"
                  "result = [kernels_for('hopf', {}), [k.code_modules() for k in KERNELS.values()]]")
-    assert out["result"][0] == ["rocket", "rocket_variational"]
+    assert out["result"][0] == ["rocket4", "rocket4_variational"]
     assert out["heavy"] == []

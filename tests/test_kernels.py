@@ -12,6 +12,7 @@ from dualspin import config as cfg
 from dualspin.engine import batch
 from dualspin.sources import source_closure
 from dualspin.studies import STUDY_FUNCTIONS
+from dualspin.studies.catalog import case_modules
 from dualspin.studies.kernels import KERNELS, kernels_for, warm_up
 from workflow_run import TINY
 
@@ -61,13 +62,25 @@ def test_a_case_integrates_with_the_drivers_it_declares_as_warmed_up(study, case
     assert records.kernels == []            # nothing compiled or loaded: all warmed up
 
 
+def _user(kernel) -> dict:
+    """A case specification that uses ``kernel``: its model, and its section's state."""
+    spec = {"model": kernel.model}
+    if kernel.section is not None:
+        spec["component"] = kernel.section
+    return spec
+
+
 def test_every_driver_is_declared_by_the_studies_it_names():
     for name, kernel in KERNELS.items():
         assert kernel.studies and set(kernel.studies) <= set(STUDY_FUNCTIONS), name
-        assert kernel.used_by(kernel.studies[0], dict(kernel.case))
-        assert not kernel.used_by("eigenvalues", dict(kernel.case))
-    assert kernels_for("projection_sequence", {"component": "delta2"}) == ["rocket_section_delta2"]
-    assert kernels_for("hopf", {}) == ["rocket", "rocket_variational"]
+        assert kernel.used_by(kernel.studies[0], _user(kernel))
+        assert not kernel.used_by("eigenvalues", _user(kernel))
+        other = "brusselator" if kernel.model == "rocket4" else "rocket4"
+        assert not kernel.used_by(kernel.studies[0], {**_user(kernel), "model": other})
+    assert kernels_for("projection_sequence", {"component": "delta2"}) == ["rocket4_section_delta2"]
+    assert kernels_for("hopf", {}) == ["rocket4", "rocket4_variational"]
+    assert kernels_for("hopf", {"model": "brusselator"}) == ["brusselator",
+                                                             "brusselator_variational"]
     assert kernels_for("eigenvalues", {}) == []
 
 
@@ -77,10 +90,10 @@ def test_a_drivers_code_is_part_of_the_code_of_every_study_using_it():
     for name, kernel in KERNELS.items():
         driver = set(source_closure(*kernel.code_modules()))
         for study in kernel.studies:
-            job = set(source_closure(STUDY_FUNCTIONS.module(study), "dualspin.io.netcdf"))
+            job = set(source_closure(*case_modules(study, _user(kernel)), "dualspin.io.netcdf"))
             assert driver <= job, (name, study, sorted(driver - job))
 
 
 def test_an_unknown_driver_is_named_with_the_known_ones():
-    with pytest.raises(KeyError, match="kernel 'nope': must be one of rocket, "):
+    with pytest.raises(KeyError, match="kernel 'nope': must be one of rocket4, "):
         warm_up("nope")

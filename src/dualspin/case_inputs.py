@@ -17,6 +17,12 @@ Building the model inputs
   converted from their configured unit (:data:`ANGLE_UNITS`: ``deg`` or ``rad``);
 * :func:`divergence_bound`: the bound on the total angle of attack [rad], configured
   in degrees;
+* :func:`model_name`: the model a case runs (its ``model`` key, ``rocket4`` when it
+  names none).  The rocket is configured by the top-level blocks above; every other
+  model by its block ``models.<name>`` (``parameters``, ``initial_state``,
+  ``divergence_bound``), read by :func:`model_values`, :func:`model_initial_state`
+  and :func:`model_divergence_bound` in the units its declaration gives
+  (:mod:`dualspin.model.catalog`), an angle configured in ``deg`` or ``rad``;
 * :func:`setting`: a study setting's value in its configured unit, a case's own
   overriding the study's; :func:`lateral_wind`: whether a threshold variant's wind is
   lateral (w_z2).
@@ -46,10 +52,12 @@ from typing import Any
 import numpy as np
 
 from .model import RocketParameters
+from .model.catalog import DEFAULT_MODEL, model_declaration
 
 __all__ = ["ConfigError", "ANGLE_UNITS", "UNSWEEPABLE", "parameters_for", "overrides",
            "initial_state", "divergence_bound", "setting", "lateral_wind", "case_slice",
-           "numeric_slice", "slice_sha256"]
+           "numeric_slice", "slice_sha256", "model_name", "model_block", "model_values",
+           "model_initial_state", "model_divergence_bound", "to_model_unit"]
 
 #: Radians per unit of the angles a configuration may give [rad/unit].
 ANGLE_UNITS = {"deg": math.pi / 180.0, "rad": 1.0}
@@ -107,6 +115,51 @@ def divergence_bound(config: dict) -> float:
     return math.radians(config["divergence_bound"]["value"])
 
 
+def model_name(spec: dict) -> str:
+    """The model a case (its specification) runs: its ``model`` key, else the rocket."""
+    return spec.get("model", DEFAULT_MODEL)
+
+
+def model_block(config: dict, name: str) -> dict:
+    """The configuration block ``models.<name>`` of a model other than the rocket."""
+    blocks = config.get("models", {})
+    if name not in blocks:
+        raise ConfigError(f"config key 'models.{name}': missing; a case of model {name!r} "
+                          f"reads its parameters there (have {sorted(blocks)})")
+    return blocks[name]
+
+
+def to_model_unit(value: float, unit: str, model_unit: str) -> float:
+    """A configured value in the model's unit: an angle (model unit ``rad``) from its
+    configured ``deg`` or ``rad``, anything else as given (its unit was checked)."""
+    return float(value) * ANGLE_UNITS.get(unit, 1.0) if model_unit == "rad" else float(value)
+
+
+def model_values(config: dict, name: str, **overrides: Any) -> dict[str, float]:
+    """``{parameter: value}`` of model ``name`` from ``models.<name>.parameters``, with
+    overrides (a case's ``fixed`` block, a swept value), in the model's units."""
+    declared = model_declaration(name).parameters
+    values = {k: to_model_unit(e["value"], e["unit"], declared.get(k, ""))
+              for k, e in model_block(config, name)["parameters"].items()}
+    values.update({k: float(v) for k, v in overrides.items()})
+    return values
+
+
+def model_initial_state(config: dict, name: str) -> np.ndarray:
+    """The initial state of model ``name``, in its state order and units."""
+    declared = model_declaration(name).states
+    given = model_block(config, name)["initial_state"]
+    return np.array([to_model_unit(given[k]["value"], given[k]["unit"], unit)
+                     for k, unit in declared.items()])
+
+
+def model_divergence_bound(config: dict, name: str) -> float:
+    """The bound of model ``name``'s divergence function, in its declared unit."""
+    entry = model_block(config, name)["divergence_bound"]
+    return to_model_unit(entry["value"], entry["unit"],
+                         model_declaration(name).divergence_unit)
+
+
 def setting(block: dict, spec: dict, key: str) -> float:
     """A study setting's value, the case's own if it overrides the study's."""
     return float(spec[key]["value"] if key in spec else block[key]["value"])
@@ -122,7 +175,8 @@ def case_slice(config: dict, study: str, case: str) -> dict:
     """The self-contained configuration of one job: everything ``study``/``case`` reads.
 
     It keeps the shared blocks, only the feature points the case refers to, the study's
-    settings and only this case.
+    settings and only this case; for a case of another model than the rocket, the block
+    ``models.<name>`` of its model in place of the rocket's blocks.
     """
     if study not in config.get("studies", {}):
         raise ConfigError(f"study {study!r}: not in the configuration (have "
@@ -132,10 +186,14 @@ def case_slice(config: dict, study: str, case: str) -> dict:
         raise ConfigError(f"case {case!r} of study {study!r}: not in the configuration "
                           f"(have {sorted(block['cases'])})")
     spec = block["cases"][case]
-    out = {k: copy.deepcopy(config[k]) for k in ("rocket", "options", "initial_state",
-                                                  "divergence_bound")}
-    out["feature_points"] = {fp: copy.deepcopy(config["feature_points"][fp])
-                             for fp in sorted(_feature_points_read(config, study, spec))}
+    name = model_name(spec)
+    if name == DEFAULT_MODEL:
+        out = {k: copy.deepcopy(config[k]) for k in ("rocket", "options", "initial_state",
+                                                      "divergence_bound")}
+        out["feature_points"] = {fp: copy.deepcopy(config["feature_points"][fp])
+                                 for fp in sorted(_feature_points_read(config, study, spec))}
+    else:
+        out = {"models": {name: copy.deepcopy(model_block(config, name))}}
     settings = {k: copy.deepcopy(v) for k, v in block.items() if k != "cases"}
     out["study"] = {"name": study, "case": case, "settings": settings,
                     "spec": copy.deepcopy(spec)}

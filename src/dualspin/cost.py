@@ -351,7 +351,7 @@ def _threshold(config, block, case, spec) -> CaseCost:
 
 
 def _hopf(config, block, case, spec) -> CaseCost:
-    br = block["branch"]
+    br = spec.get("branch", block["branch"])
     points = grid_count(br["start"], br["stop"], br["step"])
     branches = 2.0 if "wind_shift" in spec.get("claims", {}) else 1.0
     newton = branches * points + branches * HOPF_REFINE_POINTS + 2.0
@@ -364,7 +364,8 @@ def _hopf(config, block, case, spec) -> CaseCost:
                             block["protocol_transient"]["value"], t_win))
     memory = 2 * _batch_bytes(1.0, s_long, saves) + branches * points * BRANCH_POINT_BYTES
     return CaseCost("hopf", case, 1.0, t_long, s_long + saves, newton, cycles, memory,
-                    f"{branches:g} branch(es) of {points:g} densities, {cycles:g} cycle steps, "
+                    f"{branches:g} branch(es) of {points:g} values of "
+                    f"{br.get('parameter', 'density')}, {cycles:g} cycle steps, "
                     f"one {t_long:g}-s run with {s_long + saves:g} samples")
 
 

@@ -18,6 +18,7 @@ from dualspin.figures import FIGURES
 from dualspin.figures.catalog import figure_catalog
 from dualspin.io import atomic_path, code_version
 from dualspin.studies import STUDY_FUNCTIONS
+from dualspin.studies.catalog import case_modules
 from dualspin.studies.kernels import KERNELS, kernels_for
 
 SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
@@ -140,9 +141,10 @@ def module_code(*modules):
     return code_version(*modules)
 
 
-def study_code(study):
-    """The code of a simulation job: its study's module and the NetCDF writer."""
-    return module_code(STUDY_FUNCTIONS.module(study), "dualspin.io.netcdf")
+def study_code(study, case):
+    """The code of a simulation job: its study's module, its case's model and the NetCDF
+    writer."""
+    return module_code(*case_modules(study, case_spec(study, case)), "dualspin.io.netcdf")
 
 
 def figure_code(name):

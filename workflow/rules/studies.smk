@@ -45,7 +45,7 @@ rule run_study:
     params:
         slice=lambda wc: slice_path(wc.study, wc.case),
         config_sha256=lambda wc: slice_sha256(wc.study, wc.case),
-        code=lambda wc: study_code(wc.study),
+        code=lambda wc: study_code(wc.study, wc.case),
     shell:
         "NUMBA_NUM_THREADS={threads} dualspin run {wildcards.study} {wildcards.case} "
         "--slice {params.slice} --out {output} --log {log}"

@@ -10,11 +10,16 @@ A study module declares itself in one module-level literal, ``STUDY_DECLARATION`
         "order": 3,                               # its place in listings
         "title": "Jacobian eigenvalues at the equilibrium under wind (Table 3)",
         "setting_units": {},                      # optional: see below
+        "integrates": [],                         # optional: see below
     }
 
 ``setting_units`` names the unit of each setting of the study's block or of its cases
 that is a ``{value, unit}`` quantity (``{"duration": "s"}``); the configuration's
-validation requires those units (:func:`dualspin.config.validate`).  The title becomes
+validation requires those units (:func:`dualspin.config.validate`).  ``integrates``
+lists the compiled drivers its cases integrate with, of their model: ``trajectories``
+(plain), ``sections`` (with the Poincaré section of the case's ``component``) and
+``variational`` (the variational equations); :mod:`dualspin.studies.kernels` compiles
+them before the study's jobs start.  The title becomes
 the ``title`` attribute of every NetCDF file the study writes and its line in
 ``dualspin run --help``.  Being a literal, the declaration is read from the
 source (:func:`dualspin.sources.module_literal`): the registry of studies, the command
@@ -31,15 +36,18 @@ from functools import lru_cache
 from pathlib import Path
 from types import MappingProxyType
 
+from ..model.catalog import DEFAULT_MODEL, model_declaration
 from ..sources import NO_LITERAL, declared_in_package, module_literal
 
-__all__ = ["StudyDeclaration", "DECLARATION_NAME", "read_study_declaration", "study_catalog"]
+__all__ = ["StudyDeclaration", "DECLARATION_NAME", "read_study_declaration", "study_catalog",
+           "case_modules"]
 
 #: The name of the literal a study module declares itself in.
 DECLARATION_NAME = "STUDY_DECLARATION"
 
 _FIELDS = ("name", "runs", "order", "title")
-_OPTIONAL = ("setting_units",)
+_OPTIONAL = ("setting_units", "integrates")
+_KINDS = ("trajectories", "sections", "variational")
 
 
 @dataclass(frozen=True)
@@ -52,6 +60,7 @@ class StudyDeclaration:
     order: float
     title: str           # the NetCDF title of its outputs, one line
     setting_units: Mapping[str, str] = field(default_factory=dict)   # setting -> unit
+    integrates: tuple[str, ...] = ()   # the kinds of compiled driver its cases use
 
 
 def read_study_declaration(path: str | Path, module: str) -> StudyDeclaration | None:
@@ -68,13 +77,18 @@ def read_study_declaration(path: str | Path, module: str) -> StudyDeclaration | 
                                             for k, u in units.items())):
         raise ValueError(f"{path}: {DECLARATION_NAME}: 'setting_units' must map setting "
                          f"names to unit strings, got {units!r}")
+    kinds = value.get("integrates", [])
+    if not (isinstance(kinds, list) and set(kinds) <= set(_KINDS)):
+        raise ValueError(f"{path}: {DECLARATION_NAME}: 'integrates' must be a list of "
+                         f"{list(_KINDS)}, got {kinds!r}")
     text = [key for key in ("name", "runs", "title") if not (isinstance(value[key], str)
                                                              and value[key].strip())]
     if text or not isinstance(value["order"], int | float):
         raise ValueError(f"{path}: {DECLARATION_NAME}: {text or ['order']} must be "
                          f"{'non-empty strings' if text else 'a number'}, got {value!r}")
     return StudyDeclaration(value["name"], module, value["runs"], float(value["order"]),
-                            " ".join(value["title"].split()), MappingProxyType(dict(units)))
+                            " ".join(value["title"].split()), MappingProxyType(dict(units)),
+                            tuple(kinds))
 
 
 @lru_cache(maxsize=None)
@@ -91,3 +105,11 @@ def study_catalog(package_dir: str | None = None) -> dict[str, StudyDeclaration]
 def _declared_study(path: Path, module: str) -> list[StudyDeclaration]:
     decl = read_study_declaration(path, module)
     return [decl] if decl is not None else []
+
+
+def case_modules(study: str, spec: dict) -> tuple[str, ...]:
+    """The modules one case's job runs: its study's and its model's (``model``, the rocket
+    by default), which the study imports by name, so that the code version of the job
+    (:func:`dualspin.io.code_version`) covers the model's equations and kernels."""
+    return (study_catalog()[study].module,
+            model_declaration(spec.get("model", DEFAULT_MODEL)).module)

@@ -1,5 +1,9 @@
-"""What every study shares: the rocket as an engine :class:`System`, claim records, and
-values the model cannot give turned into results.
+"""What every study shares: a case's model as an engine :class:`System`, claim records,
+and values the model cannot give turned into results.
+
+A study takes the model its case names (:func:`case_model`: ``model`` in the case's
+configuration, the rocket ``rocket4`` by default) and builds the engine's systems from
+it (:func:`model_system`, :func:`model_compiled_system`); it imports no model itself.
 
 A study may report *claims*: numbers (or pass/fail checks) that the reproduction
 table compares with the paper.  They travel inside the study's Dataset as the
@@ -34,6 +38,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -44,13 +49,12 @@ from ..engine.batch import BatchSolution, CompiledSystem, integrate_batch
 from ..engine.equilibria import (ContinuationError, EquilibriumBranch, NewtonError,
                                  continue_equilibrium, newton_equilibrium)
 from ..engine.stability import sorted_eigenvalues
-from ..model import STATE_NAMES, RocketParameters, jacobian, rhs, total_angle_of_attack
-from ..model.compiled import (PARAMETER_NAMES, parameter_vector, rocket_divergence_compiled,
-                              rocket_jacobian_compiled, rocket_rhs_compiled)
+from ..model import DEFAULT_MODEL, Model, RocketParameters, load_model
 from . import outcomes
 from .outcomes import NOT_INTEGRATED, attrs
 
-__all__ = ["rocket_system", "rocket_compiled_system", "ClaimSet", "wind_tag",
+__all__ = ["model_system", "model_compiled_system", "CaseModel", "case_model",
+           "rocket_system", "rocket_compiled_system", "ClaimSet", "wind_tag",
            "parameters_from_slice", "case_parameters", "sign_combinations", "parameter_grid",
            "attrs", "field_attrs", "STANDARD_NAMES", "time_attrs", "per_element_units",
            "TIME_UNITS", "NOT_INTEGRATED", "integrate_finite", "NOT_FOUND", "Equilibrium",
@@ -62,44 +66,99 @@ DEG = 180.0 / math.pi
 TIME_UNITS = "s since 2000-01-01 00:00:00"
 
 
-def rocket_system(divergence_bound_rad: float = math.pi / 2) -> System:
-    """The angular-motion ODE as an engine system; diverges past the given total angle.
+def model_compiled_system(model: Model) -> CompiledSystem:
+    """``model`` as a compiled system for batched integration.
 
-    It carries its compiled counterpart (:func:`rocket_compiled_system`, the compiled
-    Jacobian and :func:`~dualspin.model.compiled.parameter_vector`), with which the
-    periodic-orbit analysis integrates the variational equations compiled.
+    Its parameter vectors are ``model.pack(p, bound)``, the divergence bound inside them
+    (last); the Lipschitz weights of the divergence function let the integrator skip
+    evaluating it far from the bound (:mod:`dualspin.model.rocket4` derives the rocket's).
     """
+    return CompiledSystem(rhs=model.rhs_compiled, state_names=model.state_names,
+                          parameter_names=model.vector_names,
+                          divergence=model.divergence_compiled,
+                          divergence_lipschitz=model.divergence_lipschitz)
 
-    def with_parameter(p: RocketParameters, name: str, value: float) -> RocketParameters:
-        return p.replace(**{name: value})
 
+def model_system(model: Model, divergence_bound: float) -> System:
+    """``model`` as an engine system that diverges past ``divergence_bound`` (in the
+    unit of its divergence function: rad of total angle of attack for the rocket).
+
+    It carries its compiled counterpart (:func:`model_compiled_system`, the compiled
+    Jacobian and ``pack``), with which the periodic-orbit analysis integrates the
+    variational equations compiled.
+    """
     def divergence(x):
-        return float(total_angle_of_attack(x[0], x[1])) - divergence_bound_rad
+        return model.divergence(x, divergence_bound)
 
-    def pack(p: RocketParameters) -> np.ndarray:
-        return parameter_vector(p, divergence_bound_rad)
+    def pack(p) -> np.ndarray:
+        return model.pack(p, divergence_bound)
 
-    return System(rhs=rhs, jacobian=jacobian, with_parameter=with_parameter,
-                  state_names=STATE_NAMES, divergence=divergence,
-                  compiled=rocket_compiled_system(), jacobian_compiled=rocket_jacobian_compiled,
-                  pack=pack)
+    return System(rhs=model.rhs, jacobian=model.jacobian, with_parameter=model.with_parameter,
+                  state_names=model.state_names, divergence=divergence,
+                  compiled=model_compiled_system(model),
+                  jacobian_compiled=model.jacobian_compiled, pack=pack)
+
+
+def rocket_system(divergence_bound_rad: float = math.pi / 2) -> System:
+    """The rocket's angular motion (:mod:`dualspin.model.rocket4`) as an engine system
+    that diverges past the given total angle of attack [rad]."""
+    return model_system(load_model(DEFAULT_MODEL), divergence_bound_rad)
 
 
 def rocket_compiled_system() -> CompiledSystem:
-    """The angular-motion ODE as a compiled system for batched integration.
+    """The rocket's angular motion as a compiled system (:func:`model_compiled_system`)."""
+    return model_compiled_system(load_model(DEFAULT_MODEL))
 
-    Its parameter vectors come from :func:`dualspin.model.compiled.parameter_vector`;
-    the divergence bound travels inside them.  The divergence function, the total angle
-    of attack δ = arccos(cos δ1 cos δ2) less the bound, changes by at most the distance
-    the angles (δ1, δ2) move: δ is the angle between the unit vectors (1, 0, 0) and
-    u = (cos δ1 cos δ2, sin δ1 cos δ2, sin δ2), and u moves by
-    √(cos²δ2 dδ1² + dδ2²) ≤ |d(δ1, δ2)|.  Hence the weights (1, 1, 0, 0) of
-    ``divergence_lipschitz``, which let the integrator skip evaluating it far from the
-    bound.
+
+@dataclass(frozen=True)
+class CaseModel:
+    """The model a case runs, with its inputs from the configuration slice.
+
+    ``parameters`` is the model's parameter object with the case's ``fixed`` overrides;
+    ``initial_state`` is in the model's state units; ``bound`` is the divergence bound
+    in the unit of the model's divergence function, ``detection`` the same less
+    :data:`~dualspin.studies.outcomes.DETECTION_MARGIN`, where the integrator stops a
+    run as divergent.
     """
-    return CompiledSystem(rhs=rocket_rhs_compiled, state_names=STATE_NAMES,
-                          parameter_names=PARAMETER_NAMES, divergence=rocket_divergence_compiled,
-                          divergence_lipschitz=(1.0, 1.0, 0.0, 0.0))
+
+    model: Model
+    parameters: Any
+    initial_state: np.ndarray
+    bound: float
+
+    @property
+    def detection(self) -> float:
+        return self.bound - outcomes.DETECTION_MARGIN
+
+    def system(self) -> System:
+        """The engine system of the model with this case's bound."""
+        return model_system(self.model, self.bound)
+
+    def compiled(self) -> CompiledSystem:
+        return model_compiled_system(self.model)
+
+    def vector(self, p=None) -> np.ndarray:
+        """The compiled parameter vector of ``p`` (default the case's), detection bound last."""
+        return self.model.pack(self.parameters if p is None else p, self.detection)
+
+
+def case_model(slice_: dict) -> CaseModel:
+    """The model named by the slice's case (``model``, the rocket by default) with its
+    parameters, initial state and divergence bound.
+
+    The rocket reads the feature point, the top-level ``initial_state`` and
+    ``divergence_bound``; another model its block ``models.<name>``.
+    """
+    spec = slice_["study"]["spec"]
+    name = case_inputs.model_name(spec)
+    model = load_model(name)
+    if name == DEFAULT_MODEL:
+        return CaseModel(model, case_parameters(slice_, spec.get("fixed")),
+                         case_inputs.initial_state(slice_), case_inputs.divergence_bound(slice_))
+    values = case_inputs.model_values(slice_, name, **case_inputs.overrides(spec.get("fixed")))
+    return CaseModel(model, model.make_parameters(values),
+                     case_inputs.model_initial_state(slice_, name),
+                     case_inputs.model_divergence_bound(slice_, name))
 
 
 def case_parameters(slice_: dict, fixed: dict | None = None) -> RocketParameters:

@@ -46,6 +46,7 @@ STUDY_DECLARATION = {
     "order": 7,
     "title": "Trajectory near the static-moment threshold (Fig. 12)",
     "setting_units": {"duration": "s", "sample_interval": "s"},
+    "integrates": ["trajectories"],
 }
 
 #: Relative tolerance of the model's own threshold bracket.

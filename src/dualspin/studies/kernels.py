@@ -10,13 +10,14 @@ compiles every driver its cases need in a job of its own (``dualspin kernels NAM
 before the study jobs that use it start: the drivers compile side by side, each once,
 and no study job compiles.
 
-:data:`KERNELS` is the registry, one :class:`Kernel` per driver: the function that
-builds its system, its section function, and the cases that integrate with it.  The
-functions are named by dotted strings and imported only when a driver is warmed up
-(:func:`warm_up`), so that the workflow reads the registry (:func:`kernels_for`,
-:meth:`Kernel.code_modules`) without importing NumPy or Numba.  A new driver is one
-entry; a test runs every study and holds the registry to the drivers each one
-integrates with.
+:data:`KERNELS` is the registry, one :class:`Kernel` per driver, derived from two
+declarations read from the source (so that the workflow reads the registry,
+:func:`kernels_for` and :meth:`Kernel.code_modules`, without importing NumPy or
+Numba): each model of :mod:`dualspin.model.catalog` with its Poincaré sections, and
+what each study of :mod:`dualspin.studies.catalog` integrates with (its declaration's
+``integrates``: ``trajectories``, ``sections``, ``variational``).  A new model or study
+adds its drivers by being declared; a test runs every study and holds the registry to
+the drivers each one integrates with.
 
 A warm-up integrates one trajectory of the system over :data:`WARM_UP_TIME` from the
 zero state with every parameter 1 (values that keep every division of the rocket's
@@ -26,21 +27,24 @@ a study's, so that exactly the machine code the studies run is compiled and cach
 
 from __future__ import annotations
 
-import importlib
 import logging
 import time
 from dataclasses import dataclass
-from typing import Any
 
-__all__ = ["Kernel", "KERNELS", "kernels_for", "warm_up", "WarmUp", "WARM_UP_TIME"]
+from ..model.catalog import DEFAULT_MODEL, model_catalog
+from .catalog import study_catalog
+
+__all__ = ["Kernel", "KERNELS", "INTEGRATES", "kernels_for", "warm_up", "WarmUp",
+           "WARM_UP_TIME"]
 
 #: Simulated time of a warm-up trajectory [s]: a few steps, enough to run every kernel.
 WARM_UP_TIME = 1e-3
 
-_ROCKET = "dualspin.studies.common:rocket_compiled_system"
-_ROCKET_WITH_JACOBIAN = "dualspin.studies.common:rocket_system"
+_COMMON = "dualspin.studies.common"
 _BATCH = "dualspin.engine.batch"
 _VARIATIONAL = "dualspin.engine.variational"
+#: What a study may integrate with, as its declaration names it (``integrates``).
+INTEGRATES = ("trajectories", "sections", "variational")
 
 
 @dataclass(frozen=True)
@@ -49,76 +53,79 @@ class Kernel:
 
     Attributes
     ----------
-    system:
-        ``"module:function"`` of a function without arguments that returns the system:
-        a :class:`~dualspin.engine.batch.CompiledSystem`, or with ``variational`` an
-        engine :class:`~dualspin.engine.system.System` with a compiled counterpart.
+    model:
+        The model whose kernels it compiles (:mod:`dualspin.model.catalog`).
+    module:
+        The module that builds the model (its code is the driver's).
     studies:
-        The studies (configuration names) whose cases integrate with this driver.
+        The studies (configuration names) whose cases of this model integrate with it.
     section:
-        ``"module:function"`` of the ``@njit`` section function ``s(x, p)``, or None.
+        The state whose Poincaré section (its rate, from the model's ``sections``) it
+        records, or None.
     variational:
-        The driver of the system's variational equations
+        The driver of the model's variational equations
         (:func:`dualspin.engine.variational.variational_system`), which the
         periodic-orbit analysis integrates.
-    case:
-        ``(key, value)`` pairs a case's specification must hold to use the driver
-        (``(("component", "delta1"),)``: the δ1 sequences); empty for every case.
     """
 
-    system: str
+    model: str
+    module: str
     studies: tuple[str, ...]
     section: str | None = None
     variational: bool = False
-    case: tuple[tuple[str, str], ...] = ()
 
     def used_by(self, study: str, spec: dict) -> bool:
         """Whether case ``spec`` (its block under ``studies.<study>.cases``) of ``study``
-        integrates with this driver."""
-        return study in self.studies and all(spec.get(key) == value for key, value in self.case)
+        integrates with this driver: the study integrates with it, the case runs its
+        model and, for a section, projects its state."""
+        return (study in self.studies and spec.get("model", DEFAULT_MODEL) == self.model
+                and (self.section is None or spec.get("component") == self.section))
 
     def code_modules(self) -> tuple[str, ...]:
         """The modules whose code the driver is built from (the warm-up's code version):
-        those of the system and the section, the integrator, and the variational
+        the model's, the studies' system builder, the integrator, and the variational
         equations if it integrates them."""
-        modules = [self.system.split(":")[0]]
-        if self.section is not None:
-            modules.append(self.section.split(":")[0])
-        modules.append(_BATCH)
+        modules = [self.module, _COMMON, _BATCH]
         if self.variational:
             modules.append(_VARIATIONAL)
-        return tuple(dict.fromkeys(modules))
+        return tuple(modules)
 
     def describe(self) -> str:
         """One line: what the driver integrates and which cases use it."""
-        what = self.system.split(":")[1] + (" (variational equations)" if self.variational else "")
+        what = f"model {self.model}" + (" (variational equations)" if self.variational else "")
         if self.section is not None:
-            what += f", section {self.section.split(':')[1]}"
-        cases = " and ".join(f"{key} = {value}" for key, value in self.case)
-        return f"{what}; for {', '.join(self.studies)}" + (f" cases with {cases}" if cases else "")
+            what += f", section d{self.section}/dt = 0"
+        cases = f" cases with component = {self.section}" if self.section is not None else ""
+        return f"{what}; for {', '.join(self.studies)}{cases}"
+
+
+def _kernels() -> dict[str, Kernel]:
+    """One driver per model and kind a study integrates with: ``<model>`` (plain
+    trajectories), ``<model>_section_<state>`` for each state with a section, and
+    ``<model>_variational``, each for the studies that declare it."""
+    by_kind = {kind: tuple(name for name, study in study_catalog().items()
+                           if kind in study.integrates) for kind in INTEGRATES}
+    out: dict[str, Kernel] = {}
+    for name, model in model_catalog().items():
+        if by_kind["trajectories"]:
+            out[name] = Kernel(name, model.module, by_kind["trajectories"])
+        if by_kind["sections"]:
+            for state in model.sections:
+                out[f"{name}_section_{state}"] = Kernel(name, model.module, by_kind["sections"],
+                                                        section=state)
+        if by_kind["variational"]:
+            out[f"{name}_variational"] = Kernel(name, model.module, by_kind["variational"],
+                                                variational=True)
+    return out
 
 
 #: Driver name -> the driver (names are file names of the workflow's stamps).
-KERNELS: dict[str, Kernel] = {
-    "rocket": Kernel(_ROCKET, ("phase_trajectories", "threshold", "hopf", "critical_trajectory")),
-    "rocket_section_delta1": Kernel(_ROCKET, ("projection_sequence",),
-                                    section="dualspin.model.compiled:rocket_delta1_rate_compiled",
-                                    case=(("component", "delta1"),)),
-    "rocket_section_delta2": Kernel(_ROCKET, ("projection_sequence",),
-                                    section="dualspin.model.compiled:rocket_delta2_rate_compiled",
-                                    case=(("component", "delta2"),)),
-    "rocket_variational": Kernel(_ROCKET_WITH_JACOBIAN, ("hopf",), variational=True),
-}
+KERNELS: dict[str, Kernel] = _kernels()
 
 
 def kernels_for(study: str, spec: dict) -> list[str]:
     """Names of the drivers case ``spec`` of ``study`` integrates with, in registry order."""
     return [name for name, kernel in KERNELS.items() if kernel.used_by(study, spec)]
-
-
-def _resolve(reference: str) -> Any:
-    module, _, attribute = reference.partition(":")
-    return getattr(importlib.import_module(module), attribute)
 
 
 @dataclass(frozen=True)
@@ -155,13 +162,17 @@ def warm_up(name: str) -> WarmUp:
 
     from ..engine import batch
 
+    from ..model.catalog import load_model
+    from .common import model_compiled_system
+
     kernel = KERNELS[name]
-    system = _resolve(kernel.system)()
+    model = load_model(kernel.model)
+    system = model_compiled_system(model)
     if kernel.variational:
         from ..engine.variational import variational_system
 
-        system = variational_system(system.compiled, system.jacobian_compiled)
-    section = _resolve(kernel.section) if kernel.section is not None else None
+        system = variational_system(system, model.jacobian_compiled)
+    section = model.sections[kernel.section] if kernel.section is not None else None
     records = _KernelRecords()
     level = batch.log.level
     batch.log.addHandler(records)

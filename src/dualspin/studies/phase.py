@@ -45,6 +45,7 @@ STUDY_DECLARATION = {
     "order": 0,
     "title": "Phase trajectories of the angular motion under steady wind (Fig. 3)",
     "setting_units": {"duration": "s", "sample_interval": "s"},
+    "integrates": ["trajectories"],
 }
 
 

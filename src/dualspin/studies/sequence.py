@@ -16,6 +16,12 @@ Poincaré variant records the projected angle where it peaks (the section dδ_j/
 crossed downwards): one point per turn of a limit cycle, the shrinking envelope of a
 decaying motion.
 
+The case's model (``model``, the rocket by default) gives the projected states and
+their sections (:attr:`dualspin.model.base.Model.sections`: the rate of each state a
+projection may show, crossed downwards); an angle is written in degrees, and
+``settle_tolerance`` is configured in the unit the model's configuration gives the
+component (``deg`` for an angle).
+
 Claims a case may state (``claims`` in the configuration):
 
 * ``onset`` — the largest parameter value at which the projection stops being a point
@@ -36,12 +42,9 @@ import xarray as xr
 from .. import case_inputs
 from ..engine.sequences import (DIVERGED, FAILED, OSCILLATING, SETTLED, STATUS_MEANINGS,
                                 projection_sequence)
-from ..model import FIELD_SPECS, PAPER_SYMBOLS
-from ..model.compiled import (parameter_vector, rocket_delta1_rate_compiled,
-                              rocket_delta2_rate_compiled)
+from ..model.catalog import DEFAULT_MODEL, model_declaration
 from . import outcomes
-from .common import (DEG, ClaimSet, attrs, case_parameters, field_attrs, parameter_grid,
-                     rocket_compiled_system, time_attrs)
+from .common import ClaimSet, attrs, case_model, field_attrs, parameter_grid, time_attrs
 
 __all__ = ["projection_sequence_study"]
 
@@ -54,10 +57,9 @@ STUDY_DECLARATION = {
     "title": "Phase trajectory projection sequence over one parameter (Figs. 6, 8-11)",
     "setting_units": {"duration": "s", "transient": "s", "sample_interval": "s",
                       "settle_tolerance": "deg"},
+    "integrates": ["sections"],
 }
 
-#: The Poincaré section of each projected angle: its own rate, crossed downwards.
-SECTIONS = {"delta1": rocket_delta1_rate_compiled, "delta2": rocket_delta2_rate_compiled}
 #: Poincaré crossings kept per trajectory.
 MAX_CROSSINGS = 64
 
@@ -67,7 +69,7 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
     settings, spec = slice_["study"]["settings"], slice_["study"]["spec"]
     case = slice_["study"]["case"]
     sweep, name = spec["sweep"], spec["sweep"]["parameter"]
-    if name in case_inputs.UNSWEEPABLE:
+    if case_inputs.model_name(spec) == DEFAULT_MODEL and name in case_inputs.UNSWEEPABLE:
         raise case_inputs.ConfigError(f"config key 'studies.projection_sequence.cases.{case}.sweep."
                               f"parameter' = {name!r}: cannot be swept (damping_length derives "
                               f"from it); allowed: any other model field")
@@ -75,21 +77,24 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
     transient = case_inputs.setting(settings, spec, "transient")
     interval = case_inputs.setting(settings, spec, "sample_interval")
     component = spec["component"]
-    scale, unit = DEG, "degree"                  # the schema allows angles only
-    settle = settings["settle_tolerance"]["value"] / DEG
+    cm = case_model(slice_)
+    model, p = cm.model, cm.parameters
+    scale, unit = model.display(component)
+    tolerance = spec.get("settle_tolerance", settings["settle_tolerance"])
+    settle = case_inputs.to_model_unit(tolerance["value"], tolerance["unit"],
+                                       model.state(component).unit)
     max_steps = outcomes.max_steps(slice_)
 
-    p = case_parameters(slice_, spec.get("fixed"))
-    pv = parameter_vector(p, outcomes.detection_bound(slice_))
-    x0 = case_inputs.initial_state(slice_)
+    pv = cm.vector()
+    x0 = cm.initial_state
     values = parameter_grid(sweep["start"], sweep["stop"], sweep["step"])
     if progress:
         progress(f"{values.size} values of {name} in [{values[0]:g}, {values[-1]:g}] "
                  f"{sweep['unit']}, {duration:g} s each")
     seq = projection_sequence(
-        rocket_compiled_system(), pv, name, values, x0, component=component, t_end=duration,
+        cm.compiled(), pv, name, values, x0, component=component, t_end=duration,
         transient=transient, sample_interval=interval, settle_tolerance=settle,
-        refine_tolerance=sweep["refine"], section=SECTIONS[component],
+        refine_tolerance=sweep["refine"], section=model.sections[component],
         section_direction=-1, max_crossings=MAX_CROSSINGS, max_steps=max_steps,
         progress=progress)
     if progress:
@@ -130,34 +135,57 @@ def projection_sequence_study(slice_: dict, progress=None) -> xr.Dataset:
         },
         coords={
             "value": ("value", seq.values,
-                      field_attrs(name, f"{FIELD_SPECS[name].long_name}", sweep["unit"])),
+                      field_attrs(name, model.parameter(name).long_name, sweep["unit"])),
             "sample_time": ("sample", seq.sample_time,
                             time_attrs("time of the stroboscopic sample")),
         },
         attrs={
-            "parameter": name, "parameter_symbol": PAPER_SYMBOLS.get(name, name),
-            "component": component, "feature_point": spec["feature_point"], "case": case,
-            "figure": spec.get("figure", ""), "panel": spec.get("panel", ""),
-            "wy2": p.wy2 if name != "wy2" else np.nan,
-            "wz2": p.wz2 if name != "wz2" else np.nan,
-            "cm_alpha3": p.cm_alpha3 if name != "cm_alpha3" else np.nan,
-            "cm_q3": p.cm_q3 if name != "cm_q3" else np.nan,
-            "density": p.density if name != "density" else np.nan,
+            "model": model.name, "parameter": name,
+            "parameter_symbol": model.parameter(name).symbol or name,
+            "component": component, "feature_point": spec.get("feature_point", ""),
+            "case": case, "figure": spec.get("figure", ""), "panel": spec.get("panel", ""),
+            **_held(model, p, name),
             "duration": duration, "transient": transient, "sample_interval": interval,
-            "settle_tolerance_deg": settings["settle_tolerance"]["value"],
+            **_tolerance_attr(tolerance),
             "refine_tolerance": sweep["refine"], "refined": int(seq.refined),
             "refinement_rounds": seq.rounds, "initial_state": str(x0.tolist()),
             "integrator": "dualspin batch DOP853, rtol 1e-10, atol 1e-12",
             "max_steps": max_steps,
-            "divergence_margin_rad": outcomes.DETECTION_MARGIN,
+            f"divergence_margin_{_unit_tag(model_declaration(model.name).divergence_unit)}":
+                outcomes.DETECTION_MARGIN,
         },
     )
-    claims = _claims(spec.get("claims", {}), seq, sweep["unit"])
+    claims = _claims(spec.get("claims", {}), seq, sweep["unit"], component, scale, unit)
     return xr.merge([ds, claims.to_dataset()], combine_attrs="override") if claims.ids else ds
 
 
-def _claims(wanted: dict, seq, unit: str) -> ClaimSet:
+#: The rocket's parameters a sequence's attributes record, when they are not swept.
+_HELD = ("wy2", "wz2", "cm_alpha3", "cm_q3", "density")
+
+
+def _held(model, p, name: str) -> dict:
+    """The values held over the sweep, as attributes: the rocket's winds, cubic
+    coefficients and density; every parameter of a model whose parameter object is a
+    mapping.  NaN for the swept one."""
+    if isinstance(p, dict):
+        return {k: (float(v) if k != name else np.nan) for k, v in p.items()}
+    return {k: (getattr(p, k) if k != name else np.nan) for k in _HELD if k in model.parameters}
+
+
+def _tolerance_attr(tolerance: dict) -> dict:
+    """``settle_tolerance_<unit>``: the configured tolerance with its unit in the name."""
+    return {f"settle_tolerance_{_unit_tag(tolerance['unit'])}": tolerance["value"]}
+
+
+def _unit_tag(unit: str) -> str:
+    """A unit as part of an attribute name: ``deg``, ``rad``, ``1``, ``m_s-1``."""
+    return unit.replace(" ", "_")
+
+
+def _claims(wanted: dict, seq, unit: str, component: str, scale: float,
+            shown: str) -> ClaimSet:
     claims = ClaimSet()
+    text = shown.replace("degree", "deg")
     bracket = "bracket [{:.6g}, {:.6g}] " + unit
     if "onset" in wanted:
         hits = seq.transitions_between(SETTLED, OSCILLATING)
@@ -167,8 +195,8 @@ def _claims(wanted: dict, seq, unit: str) -> ClaimSet:
                    note=("largest value where the sampled projection stops being a point: "
                          + bracket.format(t.lower, t.upper) + _failures(seq)) if t else
                    "the projection is never a point in the sweep: its half-range after the "
-                   f"transient goes from {seq.amplitude[0] * DEG:.3g} deg at the start to "
-                   f"{seq.amplitude[-1] * DEG:.3g} deg at the end of the sweep")
+                   f"transient goes from {seq.amplitude[0] * scale:.3g} {text} at the start to "
+                   f"{seq.amplitude[-1] * scale:.3g} {text} at the end of the sweep")
     failed = seq.status == FAILED
     if "divergence" in wanted:
         bounded_at_start = seq.status[0] != DIVERGED
@@ -197,7 +225,7 @@ def _claims(wanted: dict, seq, unit: str) -> ClaimSet:
         n = int(np.sum(seq.status == DIVERGED))
         claims.add(wanted["no_divergence"], n, "1", passed=n == 0 and not failed.any(),
                    note=f"{n} of {seq.values.size} values diverge; the largest half-range of the "
-                        f"projection is {np.nanmax(seq.amplitude) * DEG:.3g} deg"
+                        f"projection is {np.nanmax(seq.amplitude) * scale:.3g} {text}"
                         + _failures(seq))
     return claims
 

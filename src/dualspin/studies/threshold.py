@@ -45,6 +45,7 @@ STUDY_DECLARATION = {
     "order": 5,
     "title": "Critical parameter values for divergence of the angular motion (section 4.4)",
     "setting_units": {"end_time": "s", "max_end_time": "s"},
+    "integrates": ["trajectories"],
 }
 
 
