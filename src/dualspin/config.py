@@ -35,9 +35,12 @@ from typing import Any
 
 import yaml
 
-from .case_inputs import ANGLE_UNITS, ConfigError, initial_state, overrides, parameters_for
+from .case_inputs import (ANGLE_UNITS, ConfigError, initial_state, model_name, overrides,
+                          parameters_for)
 from .config_consistency import consistency_errors
+from .config_models import model_errors, model_parameter_errors, parameter_unit_errors
 from .model import FIELD_SPECS, ParameterError
+from .model.catalog import DEFAULT_MODEL, model_catalog
 from .strict_yaml import DuplicateKeyError, read_yaml
 from .studies.catalog import study_catalog
 
@@ -47,6 +50,9 @@ __all__ = ["ConfigError", "load_config", "validate", "default_schema_path",
 #: Files read here, part of the source digest of every module that imports this one.
 __data_files__ = ("data/config.schema.yaml",)
 
+#: Settings of a case whose unit depends on the case's model: checked by
+#: :mod:`dualspin.config_models` (the component's unit, the branch parameter's).
+MODEL_UNIT_KEYS = ("settle_tolerance", "portrait_value", "branch")
 INITIAL_STATE_UNITS = {"delta1": "angle", "delta2": "angle", "omega_eta": "rad s-1",
                        "omega_zeta": "rad s-1"}
 #: Units of the ``budget`` keys (see :mod:`dualspin.cost`).
@@ -92,10 +98,9 @@ def _leaves(err):
         yield from _leaves(sub)
 
 
-def _schema_errors(config: dict, schema_path: Path) -> list[str]:
+def _schema_errors(config: dict, schema: dict) -> list[str]:
     import jsonschema
 
-    schema = read_yaml(schema_path)
     validator = jsonschema.Draft202012Validator(schema)
     errors = []
     for err in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))):
@@ -158,9 +163,12 @@ def _initial_state_unit_errors(name: str, entry: dict) -> list[str]:
 def _study_unit_errors(study: str, block: dict) -> list[str]:
     """A study's settings, its Hopf branch and its cases' settings, ``fixed`` values and
     sweeps (their variants' too) in their units; the units of the settings are those the
-    study declares (:mod:`dualspin.studies.catalog`)."""
+    study declares (:mod:`dualspin.studies.catalog`), of the parameters those their
+    case's model declares (the settings of :data:`MODEL_UNIT_KEYS`:
+    :mod:`dualspin.config_models`)."""
     declared = study_catalog().get(study)
     units = declared.setting_units if declared is not None else {}
+    catalog = model_catalog()
     errors = []
     for key, entry in block.items():
         if key in units:
@@ -171,22 +179,13 @@ def _study_unit_errors(study: str, block: dict) -> list[str]:
     for case, spec in block.get("cases", {}).items():
         path = ("studies", study, "cases", case)
         for key, entry in spec.items():
-            if key in units and isinstance(entry, dict):
+            if key in units and key not in MODEL_UNIT_KEYS and isinstance(entry, dict):
                 errors += _unit_error(path + (key,), entry, units[key])
+        model = catalog[model_name(spec)]        # known: dualspin.config_models checked it
         parts = [(path, spec)] + [(path + ("variants", i), v)
                                   for i, v in enumerate(spec.get("variants", []))]
         for where, part in parts:
-            errors += _parameter_unit_errors(where, part)
-    return errors
-
-
-def _parameter_unit_errors(where: tuple, part: dict) -> list[str]:
-    """A case's (or variant's) ``fixed`` values and sweep in their fields' units."""
-    errors = [message for name, entry in part.get("fixed", {}).items()
-              for message in _unit_error(where + ("fixed", name), entry, FIELD_SPECS[name].unit)]
-    if "sweep" in part:
-        errors += _unit_error(where + ("sweep",), part["sweep"],
-                              FIELD_SPECS[part["sweep"]["parameter"]].unit)
+            errors += parameter_unit_errors(_key(where), part, model)
     return errors
 
 
@@ -199,7 +198,10 @@ def validate(config: dict, schema_path: str | Path | None = None) -> dict:
         raise ConfigError(f"configuration must be a mapping, got {type(config).__name__}")
     errors = [f"config key '{_key(path)}' = {value!r}: must be a finite number"
               for path, value in _walk_numbers(config) if not math.isfinite(value)]
-    errors += _schema_errors(config, schema_path or default_schema_path())
+    schema = read_yaml(schema_path or default_schema_path())
+    errors += _schema_errors(config, schema)
+    if not errors:
+        errors += model_errors(config, schema)
     if not errors:
         errors += _unit_errors(config) + consistency_errors(config)
     if not errors:
@@ -278,7 +280,10 @@ def _case_parts(study: str, block: dict, case: str, spec: dict) -> list[tuple[st
                            var["sweep"][e], overrides(var.get("fixed")))
                 for i, var in enumerate(spec["variants"]) for e in ("lower", "upper")]
     if study == "hopf":
-        return [_swept_end(f"studies.hopf.branch.{e}", "density", block["branch"][e], fixed)
+        own = "branch" in spec
+        br = spec["branch"] if own else block["branch"]
+        where = f"{where}.branch" if own else "studies.hopf.branch"
+        return [_swept_end(f"{where}.{e}", br.get("parameter", "density"), br[e], fixed)
                 for e in ("start", "stop")]
     return [(f"{where}.fixed", None, fixed)]
 
@@ -297,6 +302,12 @@ def _case_parameter_errors(config: dict) -> list[str]:
     errors = []
     for study, block in config["studies"].items():
         for case, spec in block.get("cases", {}).items():
+            name = model_name(spec)
+            if name != DEFAULT_MODEL:
+                errors += model_parameter_errors(
+                    config, [(f"{key} (case '{case}')", value, name, fields)
+                             for key, value, fields in _case_parts(study, block, case, spec)])
+                continue
             if "feature_point" not in spec:
                 continue
             for key, value, fields in _case_parts(study, block, case, spec):

@@ -86,12 +86,35 @@ $defs:
     type: object
     propertyNames: {$ref: "#/$defs/model_field"}
     additionalProperties: {$ref: "#/$defs/setting"}
+  parameter_name:   # a parameter of the case's model (checked against it by dualspin.config)
+    type: string
+    pattern: "^[A-Za-z_][A-Za-z0-9_]*$"
+  model_overrides:   # the same for a study that runs any model: names checked by dualspin.config
+    type: object
+    propertyNames: {$ref: "#/$defs/parameter_name"}
+    additionalProperties: {$ref: "#/$defs/setting"}
+  model_name: {type: string, pattern: "^[A-Za-z_][A-Za-z0-9_]*$"}
+  model_block:   # the inputs of a model other than the rocket (models.<name>)
+    type: object
+    additionalProperties: false
+    required: [parameters, initial_state, divergence_bound]
+    properties:
+      description: {type: string}
+      parameters:
+        type: object
+        propertyNames: {$ref: "#/$defs/parameter_name"}
+        additionalProperties: {$ref: "#/$defs/setting"}
+      initial_state:
+        type: object
+        propertyNames: {$ref: "#/$defs/parameter_name"}
+        additionalProperties: {$ref: "#/$defs/setting"}
+      divergence_bound: {$ref: "#/$defs/positive_setting"}
   sequence_sweep:
     type: object
     additionalProperties: false
     required: [parameter, start, stop, step, refine, unit]
     properties:
-      parameter: {$ref: "#/$defs/model_field"}
+      parameter: {$ref: "#/$defs/parameter_name"}
       start: {type: number}
       stop: {type: number}
       step: {type: number, exclusiveMinimum: 0}
@@ -139,6 +162,10 @@ properties:
     allOf:
       - $ref: "#/$defs/positive_quantity"
       - properties: {value: {maximum: 180}}
+  models:   # inputs of the models other than the rocket, by model name (dualspin.model)
+    type: object
+    propertyNames: {$ref: "#/$defs/model_name"}
+    additionalProperties: {$ref: "#/$defs/model_block"}
   budget:   # limits on the cost estimated before any job runs (dualspin.cost); defaults below
     type: object
     additionalProperties: false
@@ -261,14 +288,16 @@ properties:
             additionalProperties:
               type: object
               additionalProperties: false
-              required: [feature_point, component, sweep]
+              required: [component, sweep]
               properties:
+                model: {$ref: "#/$defs/model_name"}
                 feature_point: {type: string}
                 figure: {$ref: "#/$defs/figure_names"}
                 panel: {type: string}
-                component: {enum: [delta1, delta2]}
-                fixed: {$ref: "#/$defs/overrides"}
+                component: {$ref: "#/$defs/parameter_name"}   # a state of the model
+                fixed: {$ref: "#/$defs/model_overrides"}
                 sweep: {$ref: "#/$defs/sequence_sweep"}
+                settle_tolerance: {$ref: "#/$defs/positive_setting"}
                 duration: {$ref: "#/$defs/positive_setting"}
                 transient: {$ref: "#/$defs/nonnegative_setting"}
                 sample_interval: {$ref: "#/$defs/positive_setting"}
@@ -326,6 +355,7 @@ properties:
               stop: {type: number, exclusiveMinimum: 0}
               step: {type: number, exclusiveMinimum: 0}
               unit: {type: string}
+              parameter: {const: density}
           portrait_density: {$ref: "#/$defs/positive_setting"}
           protocol_duration: {$ref: "#/$defs/positive_setting"}
           protocol_transient: {$ref: "#/$defs/nonnegative_setting"}
@@ -339,16 +369,29 @@ properties:
             additionalProperties:
               type: object
               additionalProperties: false
-              required: [feature_point]
               properties:
+                model: {$ref: "#/$defs/model_name"}
                 feature_point: {type: string}
-                fixed: {$ref: "#/$defs/overrides"}
+                figure: {$ref: "#/$defs/figure_names"}
+                fixed: {$ref: "#/$defs/model_overrides"}
+                branch:   # the case's own branch, in any parameter of its model
+                  type: object
+                  additionalProperties: false
+                  required: [parameter, start, stop, step, unit]
+                  properties:
+                    parameter: {$ref: "#/$defs/parameter_name"}
+                    start: {type: number}
+                    stop: {type: number}
+                    step: {type: number, exclusiveMinimum: 0}
+                    unit: {type: string}
+                portrait_value: {$ref: "#/$defs/setting"}   # in the branch parameter's unit
                 cycle_steps: {type: integer, minimum: 0, maximum: 10000}
                 claims:
                   type: object
                   additionalProperties: false
                   properties:
                     hopf_point: {type: string}
+                    closed_form: {type: string}
                     cycle_amplitude: {type: string}
                     protocol_amplitude: {type: string}
                     lyapunov: {type: string}
