@@ -53,6 +53,20 @@ initial_state:
 # A trajectory has diverged once its total angle of attack exceeds this bound.
 divergence_bound: {value: 90.0, unit: deg, provenance: assumed, source: "docs/protocols.md, 'Divergence'"}
 
+# Models other than the rocket, for the cases that name one (`model: <name>`; docs/models.md).
+# The Brusselator (dualspin.model.brusselator) checks the studies against closed forms: its
+# equilibrium (a, b/a) has a supercritical Hopf point at b = 1 + a^2 with frequency a.
+models:
+  brusselator:
+    description: "x' = a - (b + 1) x + x^2 y, y' = b x - x^2 y"
+    parameters:
+      a: {value: 1.0, unit: "1"}
+      b: {value: 1.5, unit: "1"}       # swept or branched by the cases below
+    initial_state:
+      x: {value: 1.2, unit: "1"}
+      y: {value: 1.8, unit: "1"}
+    divergence_bound: {value: 100.0, unit: "1"}   # on max(|x|, |y|)
+
 studies:
   # Fig. 3: phase trajectories; each case is one panel, always drawn against the no-wind trajectory.
   phase_trajectories:
@@ -121,6 +135,15 @@ studies:
                       sweep: {parameter: density, start: 0.1, stop: 1.2, step: 0.02, refine: 0.001, unit: kg m-3}}
       fp1_rho_wy40:  {feature_point: FP1, figure: fig8, component: delta1, fixed: {wy2: {value: 40.0, unit: m s-1}},
                       sweep: {parameter: density, start: 0.1, stop: 1.2, step: 0.02, refine: 0.001, unit: kg m-3}}
+      # The Brusselator through the same study: the onset of its oscillation against the
+      # closed-form Hopf point b = 2 (a = 1). Its slowest decay near b = 2 is (b - 2)/2 per
+      # unit time, so the window keeps the last 50 of 250 time units.
+      brusselator_b: {model: brusselator, figure: closed_form, component: x,
+                      duration: {value: 250.0, unit: s}, transient: {value: 200.0, unit: s},
+                      sample_interval: {value: 0.25, unit: s},
+                      settle_tolerance: {value: 0.001, unit: "1"},
+                      claims: {onset: brusselator.sequence.onset},
+                      sweep: {parameter: b, start: 1.5, stop: 2.6, step: 0.05, refine: 0.002, unit: "1"}}
       fp1_wy_linear: {feature_point: FP1, figure: fig9, component: delta1, claims: {no_divergence: seq.fp1_wy_linear.no_divergence},
                       sweep: {parameter: wy2, start: 0.0, stop: 60.0, step: 1.0, refine: 0.05, unit: m s-1}}
       fp2_mz2_wy60:  {feature_point: FP2, figure: fig10, panel: a, component: delta1, claims: {divergence: thr.mz2.wy60.sequence}, fixed: {wy2: {value: 60.0, unit: m s-1}},
@@ -211,6 +234,11 @@ studies:
                               fold: hopf.cycle_fold}}
       fp1_rho_wy20: {feature_point: FP1, cycle_steps: 0, fixed: {wy2: {value: 20.0, unit: m s-1}}, claims: {hopf_point: hopf.rho.wy20, wind_shift: hopf.rho.wy20.shift}}
       fp1_rho_wy40: {feature_point: FP1, cycle_steps: 0, fixed: {wy2: {value: 40.0, unit: m s-1}}, claims: {hopf_point: hopf.rho.wy40, wind_shift: hopf.rho.wy40.shift}}
+      # The Brusselator through the same study, its Hopf point checked against b = 1 + a^2.
+      brusselator_b: {model: brusselator, figure: closed_form,
+                      branch: {parameter: b, start: 1.5, stop: 2.6, step: 0.02, unit: "1"},
+                      portrait_value: {value: 2.3, unit: "1"},
+                      claims: {closed_form: brusselator.hopf.b, lyapunov: brusselator.first_lyapunov}}
 
   # Fig. 12: the trajectory near the static-moment threshold, with the angle delta_c at which
   # the total static moment changes sign and the oscillation amplitude delta_m.

@@ -193,7 +193,7 @@ def cmd_check(args) -> None:
     for msg in moved:
         print(f"REGRESSION: {msg}", file=sys.stderr)
     if len(bad):
-        print(f"FAILED: {len(bad)} claim(s) expected to reproduce do not: "
+        print(f"FAILED: {len(bad)} claim(s) expected to reproduce or hold do not: "
               f"{', '.join(bad['claim'])}", file=sys.stderr)
     if len(bad) or moved:
         raise SystemExit(EXIT_CHECK_FAILED)
@@ -402,7 +402,9 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Exit 1 if a claim the model is expected to reproduce is "
                                    "outside its tolerance, or a pinned reference result moved.")
     p.add_argument("table", help="the reproduction table (CSV)")
-    p.add_argument("--strict", action="store_true", help="also fail on claims not computed")
+    p.add_argument("--strict", action="store_true",
+                   help="also fail on claims not computed and on failed checks that are not "
+                        "the paper's (a model's Hopf point against its closed form)")
     p.add_argument("--no-reference", action="store_true",
                    help="skip the pinned reference results (data/reference_values.csv)")
     p.set_defaults(func=cmd_check)

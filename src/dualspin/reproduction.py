@@ -165,9 +165,13 @@ def reproduction_table(claims: pd.DataFrame, paper: pd.DataFrame | None = None) 
 
 
 def failed_claims(table: pd.DataFrame, *, strict: bool = False) -> pd.DataFrame:
-    """Rows the paper expects to reproduce that deviate (and, if ``strict``, are pending)."""
+    """Rows the paper expects to reproduce that deviate (and, if ``strict``, are pending);
+    with ``strict`` also the checks of the pipeline's own that are not the paper's (no
+    ``expect``) and fail: a model's Hopf point against its closed form, for one."""
     bad = {"deviates", "pending"} if strict else {"deviates"}
-    return table[(table["expect"] == "reproduce") & table["verdict"].isin(bad)]
+    paper = (table["expect"] == "reproduce") & table["verdict"].isin(bad)
+    own = (table["expect"] == "") & (table["verdict"] == "deviates") if strict else False
+    return table[paper | own]
 
 
 def reference_failures(table: pd.DataFrame, reference: pd.DataFrame) -> list[str]:

@@ -19,7 +19,8 @@ a dict from the figure's name to its fields,
 
 ``inputs`` lists the study outputs the figure reads, in order: every case of
 ``study``, or with ``figure`` only the cases whose ``figure`` key names one of those
-figures.  The figure is drawn when its first selection has a case.  Being a literal,
+figures, and with ``model`` (``{"study": "hopf", "model": "rocket4"}``) only the cases
+of that model.  The figure is drawn when its first selection has a case.  Being a literal,
 the declaration is read from the source (:func:`dualspin.sources.module_literal`): the
 workflow and the report learn every figure, its inputs and its caption without
 importing Matplotlib, and a new figure is one module (plus the ``figure`` keys of its
@@ -32,6 +33,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
+from ..model.catalog import DEFAULT_MODEL
 from ..sources import NO_LITERAL, declared_in_package, module_literal
 
 __all__ = ["InputSelection", "FigureDeclaration", "DECLARATIONS_NAME", "read_declarations",
@@ -47,14 +49,19 @@ _REQUIRED = ("draws", "order", "inputs", "category", "title", "shows", "paper", 
 @dataclass(frozen=True)
 class InputSelection:
     """Study outputs a figure reads: every case of ``study``, or (``figures`` given) the
-    cases whose ``figure`` key names one of ``figures``."""
+    cases whose ``figure`` key names one of ``figures``; with ``model``, only the cases
+    of that model (``rocket4`` for a case that names none)."""
 
     study: str
     figures: tuple[str, ...] | None = None
+    model: str | None = None
 
     def cases(self, config: dict) -> list[str]:
         """The selected case names of a validated configuration, in its order."""
         block = config.get("studies", {}).get(self.study, {}).get("cases", {})
+        if self.model is not None:
+            block = {case: spec for case, spec in block.items()
+                     if spec.get("model", DEFAULT_MODEL) == self.model}
         if self.figures is None:
             return list(block)
         chosen = []
@@ -103,15 +110,17 @@ def _error(path: Path, message: str) -> ValueError:
 
 def _selection(path: Path, name: str, entry) -> InputSelection:
     if not (isinstance(entry, dict) and isinstance(entry.get("study"), str)
-            and set(entry) <= {"study", "figure"}):
-        raise _error(path, f"{name!r}: an input must be {{'study': NAME[, 'figure': [NAMES]]}}, "
-                           f"got {entry!r}")
+            and set(entry) <= {"study", "figure", "model"}
+            and isinstance(entry.get("model", ""), str)):
+        raise _error(path, f"{name!r}: an input must be {{'study': NAME[, 'figure': [NAMES]]"
+                           f"[, 'model': NAME]}}, got {entry!r}")
     figures = entry.get("figure")
     if figures is not None and not (isinstance(figures, list | tuple) and figures
                                     and all(isinstance(f, str) for f in figures)):
         raise _error(path, f"{name!r}: 'figure' must be a non-empty list of figure names, "
                            f"got {figures!r}")
-    return InputSelection(entry["study"], tuple(figures) if figures is not None else None)
+    return InputSelection(entry["study"], tuple(figures) if figures is not None else None,
+                          entry.get("model"))
 
 
 def _declaration(path: Path, module: str, name: str, fields) -> FigureDeclaration:

@@ -42,7 +42,7 @@ FIGURE_DECLARATIONS = {
     "hopf": {
         "draws": "hopf_analysis",
         "order": 10,
-        "inputs": [{"study": "hopf"}],
+        "inputs": [{"study": "hopf", "model": "rocket4"}],
         "category": "4.3 Bifurcation in air density",
         "title": "Hopf analysis — eigenvalues and periodic orbits along ρ",
         "shows": ("Not a figure of the paper: the real parts of the equilibrium's eigenvalues "

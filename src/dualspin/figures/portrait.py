@@ -32,7 +32,7 @@ FIGURE_DECLARATIONS = {
     "fig7": {
         "draws": "limit_cycle_portrait",
         "order": 4,
-        "inputs": [{"study": "hopf"}],
+        "inputs": [{"study": "hopf", "model": "rocket4"}],
         "category": "4.3 Bifurcation in air density",
         "title": "Fig. 7 — the 'limit cycle' at ρ = 0.35 kg m⁻³",
         "shows": ("The motion over the paper's 7-s window beside a long run at the same "

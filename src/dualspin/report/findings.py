@@ -25,9 +25,10 @@ import xarray as xr
 
 from ..figures.labels import FIELD_SYMBOLS, symbol_tex
 from ..io import flag_codes, scalar_value
+from ..model.catalog import DEFAULT_MODEL
 from .claims import explanation
 from .content import FigureInfo
-from .hopf_findings import hopf_sentences
+from .hopf_findings import hopf_sentences, model_hopf_sentences
 from .inputs import DatasetEntry, ReportInputs, units_of
 from .reasons import reason_for
 from .tallies import verdict_tally
@@ -225,8 +226,12 @@ def figure_findings(info: FigureInfo, inputs: ReportInputs) -> list[str]:
             out += threshold_findings(entry)
         elif "delta_c" in entry.ds.variables:
             out.append(critical_findings(entry))
+        elif "eig_real" in entry.ds.variables and \
+                entry.ds.attrs.get("model", DEFAULT_MODEL) != DEFAULT_MODEL:
+            out += model_hopf_sentences(entry)
     if info.name in ("fig7", "hopf"):
-        out += [s for entry in inputs.by_study("hopf") for s in hopf_sentences(entry)
+        out += [s for entry in inputs.by_study("hopf", model=DEFAULT_MODEL)
+                for s in hopf_sentences(entry)
                 if info.name == "hopf" or "window" in s]
     return out
 

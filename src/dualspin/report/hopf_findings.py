@@ -29,6 +29,7 @@ from .units import num, plain_text, unit_label, with_unit
 from .values import Reading, angle_text, read_value
 
 __all__ = ["L1_NORMALISATION", "HOPF_COLUMNS", "HopfRow", "case_label", "hopf_sentences",
+           "model_hopf_sentences",
            "long_run_reading", "hopf_header", "hopf_rows", "hopf_claims"]
 
 #: How the first Lyapunov coefficient is normalised (its magnitude depends on it).
@@ -160,6 +161,34 @@ def hopf_sentences(entry: DatasetEntry) -> list[str]:
     if math.isfinite(scalar_value(ds, "amplitude_protocol")) or \
             math.isfinite(scalar_value(ds, "amplitude_long")):
         out.append(_long_run(ds, label))
+    return [plain_text(s) for s in out]
+
+
+def model_hopf_sentences(entry: DatasetEntry) -> list[str]:
+    """Plain sentences on a hopf case of a model other than the rocket: the Hopf point
+    in its branch parameter (the output's ``parameter``), the closed form where the
+    study wrote one, l1 and the kind, and the periodic orbits."""
+    ds = entry.ds
+    name = str(ds.attrs.get("parameter", ""))
+    label = f"{entry.case} ({ds.attrs.get('model', '')})"
+    found = scalar_value(ds, f"hopf_{name}") if f"hopf_{name}" in ds.variables else math.nan
+    if not math.isfinite(found):
+        why = reason_for(ds, f"hopf_{name}")
+        return [plain_text(f"{label}: no Hopf point in {name}" + (f": {why}." if why else "."))]
+    text = (f"{label}: the equilibrium loses stability at {name} = "
+            f"{read_value(ds, f'hopf_{name}').text()}, frequency "
+            f"{read_value(ds, 'hopf_frequency').text()}")
+    if f"closed_form_{name}" in ds.variables:
+        exact = scalar_value(ds, f"closed_form_{name}")
+        text += (f"; the closed form gives {num(exact, 10)}, a relative difference of "
+                 f"{abs(found - exact) / abs(exact):.1e}" if exact else "")
+    l1 = scalar_value(ds, "first_lyapunov")
+    kind = str(ds.attrs.get("criticality", "")).strip()
+    if math.isfinite(l1):
+        text += f"; l1 = {num(l1, 3)}, {kind}"
+    out = [text + "."]
+    if "cycle_amplitude" in ds.variables and ds["cycle_amplitude"].size:
+        out.append(_orbits(ds, label))
     return [plain_text(s) for s in out]
 
 

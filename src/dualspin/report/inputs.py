@@ -21,6 +21,7 @@ import xarray as xr
 
 from .. import reproduction
 from ..io import InputError, read_dataset
+from ..model.catalog import DEFAULT_MODEL
 from ..paper import paper_claims
 from ..studies.catalog import study_catalog
 from .markup import png_size
@@ -63,9 +64,11 @@ class ReportInputs:
     datasets: list[DatasetEntry] = field(default_factory=list)
     config: dict | None = None
 
-    def by_study(self, study: str) -> list[DatasetEntry]:
-        """The outputs of one study, in input order."""
-        return [d for d in self.datasets if d.study == study]
+    def by_study(self, study: str, model: str | None = None) -> list[DatasetEntry]:
+        """The outputs of one study, in input order; with ``model``, only those of that
+        model (their ``model`` attribute; ``rocket4`` where there is none)."""
+        return [d for d in self.datasets if d.study == study
+                and (model is None or d.ds.attrs.get("model", DEFAULT_MODEL) == model)]
 
     def claim_sources(self) -> dict[str, DatasetEntry]:
         """Claim id -> the output that computed it."""

@@ -17,6 +17,7 @@ import datetime as dt
 
 from ..case_inputs import slice_sha256
 from ..io.provenance import DOI, REFERENCE
+from ..model.catalog import DEFAULT_MODEL
 from .calibration_findings import (calibration_outputs, fit_settings, fitted_parameters,
                                    identifiability_checks, residual_summary, residuals)
 from .claims import claim_table
@@ -209,7 +210,7 @@ def _hopf_table(entries: list[DatasetEntry]) -> str:
 
 def hopf(inputs: ReportInputs) -> str:
     """The Hopf claim of §4.3: the paper's protocol beside the rigorous analysis."""
-    entries = inputs.by_study("hopf")
+    entries = inputs.by_study("hopf", model=DEFAULT_MODEL)
     rows = hopf_claims(inputs.table)
     parts = [
              '<div class="two-columns">'
