@@ -144,7 +144,9 @@ def module_code(*modules):
 def study_code(study, case):
     """The code of a simulation job: its study's module, its case's model and the NetCDF
     writer."""
-    return module_code(*case_modules(study, case_spec(study, case)), "dualspin.io.netcdf")
+    return module_code(
+        *case_modules(study, case_spec(study, case)), "dualspin.io.netcdf"
+    )
 
 
 def figure_code(name):
