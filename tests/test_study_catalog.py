@@ -32,7 +32,7 @@ def test_a_declaration_is_read_without_importing_its_module(tmp_path):
 
 @pytest.mark.parametrize("declaration, message", [
     ({k: v for k, v in DECL.items() if k != "title"}, r"with the keys \['name', 'runs', "),
-    (dict(DECL, colour="red"), r"and optionally \['setting_units', 'integrates'\]"),
+    (dict(DECL, colour="red"), r"and optionally \['setting_units', 'integrates', 'slice', 'schema'\]"),
     (dict(DECL, setting_units={"duration": 7}), "'setting_units' must map setting names"),
     (dict(DECL, title="  "), r"\['title'\] must be non-empty strings"),
     (dict(DECL, order="first"), r"\['order'\] must be a number"),
@@ -84,3 +84,26 @@ def test_a_setting_is_checked_in_the_unit_its_study_declares():
             cfg.validate(broken)
         assert (f"config key 'studies.{study}.{key}.unit' = {wrong!r}: must be {unit!r}"
                 in str(err.value))
+
+
+def test_a_bad_slice_or_schema_is_refused(tmp_path):
+    for bad in (dict(DECL, slice="some"), dict(DECL, schema=["cases"])):
+        path = _module(tmp_path, "bad", bad)
+        with pytest.raises(ValueError, match=r"'slice' must be one of \['case', 'all'\] and "
+                                             r"'schema' a dict"):
+            read_study_declaration(path, "dualspin.studies.bad")
+
+
+def test_the_configuration_schema_holds_each_study_s_declared_block(schema_path):
+    """The schema file leaves the studies' blocks to the study modules; the validation's
+    schema has each one, as declared."""
+    from dualspin.config import study_schema
+    from dualspin.strict_yaml import read_yaml
+
+    raw = read_yaml(schema_path)
+    assert raw["properties"]["studies"]["properties"] == {}
+    full = study_schema(raw)["properties"]["studies"]["properties"]
+    assert list(full) == list(study_catalog())
+    assert full["hopf"]["properties"]["cases"]["additionalProperties"]["properties"]["claims"][
+        "properties"]["closed_form"] == {"type": "string"}
+    assert study_catalog()["calibration"].slice == "all"

@@ -53,6 +53,7 @@ import numpy as np
 
 from .model import RocketParameters
 from .model.catalog import DEFAULT_MODEL, model_declaration
+from .studies.catalog import study_catalog
 
 __all__ = ["ConfigError", "ANGLE_UNITS", "UNSWEEPABLE", "parameters_for", "overrides",
            "initial_state", "divergence_bound", "setting", "lateral_wind", "case_slice",
@@ -202,8 +203,9 @@ def case_slice(config: dict, study: str, case: str) -> dict:
 
 def _feature_points_read(config: dict, study: str, spec: dict) -> set[str]:
     """The feature points a case reads: its own and its comparison's; every one for a
-    calibration or a case that names none."""
-    if study == "calibration":
+    study that declares so (``"slice": "all"``, the calibration) or a case that names none."""
+    declared = study_catalog().get(study)
+    if declared is not None and declared.slice == "all":
         return set(config["feature_points"])
     fps = {spec["feature_point"]} if "feature_point" in spec else set(config["feature_points"])
     if "compare" in spec:

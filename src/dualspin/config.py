@@ -29,8 +29,10 @@ are built from the validated mapping by :mod:`dualspin.case_inputs`.
 
 from __future__ import annotations
 
+import copy
 import math
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import yaml
@@ -44,7 +46,7 @@ from .model.catalog import DEFAULT_MODEL, model_catalog
 from .strict_yaml import DuplicateKeyError, read_yaml
 from .studies.catalog import study_catalog
 
-__all__ = ["ConfigError", "load_config", "validate", "default_schema_path",
+__all__ = ["ConfigError", "load_config", "validate", "default_schema_path", "study_schema",
            "BUDGET_UNITS"]
 
 #: Files read here, part of the source digest of every module that imports this one.
@@ -63,6 +65,27 @@ def default_schema_path() -> Path:
     """The configuration schema shipped with the package (``dualspin/data/config.schema.yaml``;
     ``workflow/schemas/config.schema.yaml`` of a checkout links to it)."""
     return Path(__file__).resolve().parent / "data" / "config.schema.yaml"
+
+
+def study_schema(schema: dict) -> dict:
+    """``schema`` (the configuration schema as read) with the block of every study the
+    study catalog holds in ``properties.studies.properties``: the schema each study module
+    declares (:mod:`dualspin.studies.catalog`), where the file gives none of its own."""
+    out = copy.deepcopy(schema)
+    studies = out.setdefault("properties", {}).setdefault("studies", {})
+    blocks = studies.setdefault("properties", {})
+    for name, declared in study_catalog().items():
+        blocks.setdefault(name, copy.deepcopy(_plain(declared.schema)))
+    return out
+
+
+def _plain(node):
+    """A declaration's read-only mappings as plain dicts and lists (for jsonschema)."""
+    if isinstance(node, dict | MappingProxyType):
+        return {k: _plain(v) for k, v in node.items()}
+    if isinstance(node, list | tuple):
+        return [_plain(v) for v in node]
+    return node
 
 
 def _key(path) -> str:
@@ -161,7 +184,7 @@ def _initial_state_unit_errors(name: str, entry: dict) -> list[str]:
 
 
 def _study_unit_errors(study: str, block: dict) -> list[str]:
-    """A study's settings, its Hopf branch and its cases' settings, ``fixed`` values and
+    """A study's settings (a Hopf branch among them) and its cases' settings, ``fixed`` values and
     sweeps (their variants' too) in their units; the units of the settings are those the
     study declares (:mod:`dualspin.studies.catalog`), of the parameters those their
     case's model declares (the settings of :data:`MODEL_UNIT_KEYS`:
@@ -173,9 +196,6 @@ def _study_unit_errors(study: str, block: dict) -> list[str]:
     for key, entry in block.items():
         if key in units:
             errors += _unit_error(("studies", study, key), entry, units[key])
-    if study == "hopf" and "branch" in block:
-        errors += _unit_error(("studies", study, "branch"), block["branch"],
-                              FIELD_SPECS["density"].unit)
     for case, spec in block.get("cases", {}).items():
         path = ("studies", study, "cases", case)
         for key, entry in spec.items():
@@ -198,7 +218,7 @@ def validate(config: dict, schema_path: str | Path | None = None) -> dict:
         raise ConfigError(f"configuration must be a mapping, got {type(config).__name__}")
     errors = [f"config key '{_key(path)}' = {value!r}: must be a finite number"
               for path, value in _walk_numbers(config) if not math.isfinite(value)]
-    schema = read_yaml(schema_path or default_schema_path())
+    schema = study_schema(read_yaml(schema_path or default_schema_path()))
     errors += _schema_errors(config, schema)
     if not errors:
         errors += model_errors(config, schema)

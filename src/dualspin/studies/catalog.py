@@ -11,6 +11,8 @@ A study module declares itself in one module-level literal, ``STUDY_DECLARATION`
         "title": "Jacobian eigenvalues at the equilibrium under wind (Table 3)",
         "setting_units": {},                      # optional: see below
         "integrates": [],                         # optional: see below
+        "slice": "case",                          # optional: see below
+        "schema": {...},                          # the JSON schema of its configuration block
     }
 
 ``setting_units`` names the unit of each setting of the study's block or of its cases
@@ -19,7 +21,12 @@ validation requires those units (:func:`dualspin.config.validate`).  ``integrate
 lists the compiled drivers its cases integrate with, of their model: ``trajectories``
 (plain), ``sections`` (with the Poincaré section of the case's ``component``) and
 ``variational`` (the variational equations); :mod:`dualspin.studies.kernels` compiles
-them before the study's jobs start.  The title becomes
+them before the study's jobs start.  ``slice`` says which feature points a case's job
+reads: ``"case"`` (the default) those its case names (``feature_point`` and a
+comparison's), ``"all"`` every one.  ``schema`` is the JSON schema of the study's block of
+the configuration (its ``$ref`` name the definitions of ``dualspin/data/config.schema.yaml``,
+whose ``studies`` the validation fills with these, :func:`dualspin.config.study_schema`);
+the keys it gives a case are the settings, overrides and claims the study reads.  The title becomes
 the ``title`` attribute of every NetCDF file the study writes and its line in
 ``dualspin run --help``.  Being a literal, the declaration is read from the
 source (:func:`dualspin.sources.module_literal`): the registry of studies, the command
@@ -46,7 +53,10 @@ __all__ = ["StudyDeclaration", "DECLARATION_NAME", "read_study_declaration", "st
 DECLARATION_NAME = "STUDY_DECLARATION"
 
 _FIELDS = ("name", "runs", "order", "title")
-_OPTIONAL = ("setting_units", "integrates")
+_OPTIONAL = ("setting_units", "integrates", "slice", "schema")
+_SLICES = ("case", "all")
+#: The block of a study that declares no schema: any mapping with cases.
+_ANY_BLOCK = {"type": "object", "required": ["cases"]}
 _KINDS = ("trajectories", "sections", "variational")
 
 
@@ -61,6 +71,8 @@ class StudyDeclaration:
     title: str           # the NetCDF title of its outputs, one line
     setting_units: Mapping[str, str] = field(default_factory=dict)   # setting -> unit
     integrates: tuple[str, ...] = ()   # the kinds of compiled driver its cases use
+    slice: str = "case"                # which feature points a case's job reads
+    schema: Mapping = field(default_factory=lambda: MappingProxyType(_ANY_BLOCK))
 
 
 def read_study_declaration(path: str | Path, module: str) -> StudyDeclaration | None:
@@ -81,6 +93,10 @@ def read_study_declaration(path: str | Path, module: str) -> StudyDeclaration | 
     if not (isinstance(kinds, list) and set(kinds) <= set(_KINDS)):
         raise ValueError(f"{path}: {DECLARATION_NAME}: 'integrates' must be a list of "
                          f"{list(_KINDS)}, got {kinds!r}")
+    if value.get("slice", "case") not in _SLICES or not isinstance(value.get("schema", {}), dict):
+        raise ValueError(f"{path}: {DECLARATION_NAME}: 'slice' must be one of {list(_SLICES)} "
+                         f"and 'schema' a dict, got {value.get('slice')!r}, "
+                         f"{type(value.get('schema')).__name__}")
     text = [key for key in ("name", "runs", "title") if not (isinstance(value[key], str)
                                                              and value[key].strip())]
     if text or not isinstance(value["order"], int | float):
@@ -88,7 +104,8 @@ def read_study_declaration(path: str | Path, module: str) -> StudyDeclaration | 
                          f"{'non-empty strings' if text else 'a number'}, got {value!r}")
     return StudyDeclaration(value["name"], module, value["runs"], float(value["order"]),
                             " ".join(value["title"].split()), MappingProxyType(dict(units)),
-                            tuple(kinds))
+                            tuple(kinds), value.get("slice", "case"),
+                            value.get("schema", _ANY_BLOCK))
 
 
 @lru_cache(maxsize=None)

@@ -33,6 +33,36 @@ STUDY_DECLARATION = {
     "order": 1,
     "title": "Equilibrium of the angular motion versus wind speed (Fig. 4)",
     "setting_units": {"max": "m s-1", "step": "m s-1"},
+    # The study's block of the configuration: a JSON schema, its $refs to the definitions
+    # of dualspin/data/config.schema.yaml.
+    "schema": {
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["cases"],
+        "properties": {
+            "cases": {
+                "type": "object",
+                "propertyNames": {"$ref": "#/$defs/case_name"},
+                "additionalProperties": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "required": ["feature_point", "component", "max", "step"],
+                    "properties": {
+                        "feature_point": {"type": "string"},
+                        "component": {"enum": ["wy2", "wz2"]},
+                        "max": {"$ref": "#/$defs/positive_setting"},
+                        "step": {"$ref": "#/$defs/positive_setting"},
+                        "compare": {
+                            "type": "object",
+                            "additionalProperties": False,
+                            "required": ["feature_point", "claim"],
+                            "properties": {"feature_point": {"type": "string"}, "claim": {"type": "string"}},
+                        },
+                    },
+                },
+            },
+        },
+    },
 }
 
 # The response counts as "about linear" when the departure from the straight line

@@ -72,10 +72,88 @@ STUDY_DECLARATION = {
     "order": 6,
     "title": ("Hopf bifurcation in air density (or a model's parameter): equilibrium branch, "
               "Lyapunov coefficient, cycles"),
-    "setting_units": {"portrait_density": "kg m-3", "protocol_duration": "s",
+    "setting_units": {"branch": "kg m-3", "portrait_density": "kg m-3", "protocol_duration": "s",
                       "protocol_transient": "s", "protocol_sample_interval": "s",
                       "long_duration": "s"},
     "integrates": ["trajectories", "variational"],
+    # The study's block of the configuration: a JSON schema, its $refs to the definitions
+    # of dualspin/data/config.schema.yaml.
+    "schema": {
+        "type": "object",
+        "additionalProperties": False,
+        "required": [
+            "branch",
+            "portrait_density",
+            "protocol_duration",
+            "protocol_transient",
+            "protocol_sample_interval",
+            "long_duration",
+            "cycle_steps",
+            "cases",
+        ],
+        "properties": {
+            "branch": {
+                "type": "object",
+                "additionalProperties": False,
+                "required": ["start", "stop", "step", "unit"],
+                "properties": {
+                    "start": {"type": "number", "exclusiveMinimum": 0},
+                    "stop": {"type": "number", "exclusiveMinimum": 0},
+                    "step": {"type": "number", "exclusiveMinimum": 0},
+                    "unit": {"type": "string"},
+                    "parameter": {"const": "density"},
+                },
+            },
+            "portrait_density": {"$ref": "#/$defs/positive_setting"},
+            "protocol_duration": {"$ref": "#/$defs/positive_setting"},
+            "protocol_transient": {"$ref": "#/$defs/nonnegative_setting"},
+            "protocol_sample_interval": {"$ref": "#/$defs/positive_setting"},
+            "long_duration": {"$ref": "#/$defs/positive_setting"},
+            "cycle_steps": {"type": "integer", "minimum": 0, "maximum": 10000},
+            "max_steps": {"type": "integer", "minimum": 1},
+            "cases": {
+                "type": "object",
+                "propertyNames": {"$ref": "#/$defs/case_name"},
+                "additionalProperties": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "properties": {
+                        "model": {"$ref": "#/$defs/model_name"},
+                        "feature_point": {"type": "string"},
+                        "figure": {"$ref": "#/$defs/figure_names"},
+                        "fixed": {"$ref": "#/$defs/model_overrides"},
+                        "branch": {
+                            "type": "object",
+                            "additionalProperties": False,
+                            "required": ["parameter", "start", "stop", "step", "unit"],
+                            "properties": {
+                                "parameter": {"$ref": "#/$defs/parameter_name"},
+                                "start": {"type": "number"},
+                                "stop": {"type": "number"},
+                                "step": {"type": "number", "exclusiveMinimum": 0},
+                                "unit": {"type": "string"},
+                            },
+                        },
+                        "portrait_value": {"$ref": "#/$defs/setting"},
+                        "cycle_steps": {"type": "integer", "minimum": 0, "maximum": 10000},
+                        "claims": {
+                            "type": "object",
+                            "additionalProperties": False,
+                            "properties": {
+                                "hopf_point": {"type": "string"},
+                                "closed_form": {"type": "string"},
+                                "cycle_amplitude": {"type": "string"},
+                                "protocol_amplitude": {"type": "string"},
+                                "lyapunov": {"type": "string"},
+                                "fold": {"type": "string"},
+                                "wind_shift": {"type": "string"},
+                            },
+                        },
+                    },
+                },
+            },
+        },
+    },
 }
 
 #: Dense sampling of the Fig. 7 portrait and of the long run [s].

@@ -46,6 +46,31 @@ STUDY_DECLARATION = {
     "title": "Phase trajectories of the angular motion under steady wind (Fig. 3)",
     "setting_units": {"duration": "s", "sample_interval": "s"},
     "integrates": ["trajectories"],
+    # The study's block of the configuration: a JSON schema, its $refs to the definitions
+    # of dualspin/data/config.schema.yaml.
+    "schema": {
+        "type": "object",
+        "additionalProperties": False,
+        "required": ["duration", "sample_interval", "cases"],
+        "properties": {
+            "duration": {"$ref": "#/$defs/positive_setting"},
+            "sample_interval": {"$ref": "#/$defs/positive_setting"},
+            "max_steps": {"type": "integer", "minimum": 1},
+            "cases": {
+                "type": "object",
+                "propertyNames": {"$ref": "#/$defs/case_name"},
+                "additionalProperties": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "required": ["feature_point", "winds"],
+                    "properties": {
+                        "feature_point": {"type": "string"},
+                        "winds": {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/wind_pair"}},
+                    },
+                },
+            },
+        },
+    },
 }
 
 
