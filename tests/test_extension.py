@@ -33,17 +33,13 @@ STUDY_DECLARATION = {
     "setting_units": {"duration": "s", "tolerance": "deg"},
     "integrates": ["trajectories"],
     "schema": {
-        "type": "object", "additionalProperties": False,
-        "required": ["duration", "tolerance", "cases"],
-        "properties": {
-            "duration": {"$ref": "#/$defs/positive_setting"},
-            "tolerance": {"$ref": "#/$defs/positive_setting"},
-            "cases": {"type": "object", "additionalProperties": {
-                "type": "object", "additionalProperties": False, "required": ["feature_point"],
-                "properties": {"feature_point": {"type": "string"}, "figure": {"type": "string"},
-                               "claims": {"type": "object", "additionalProperties": False,
-                                          "properties": {"settling_time": {"type": "string"}}}}}},
-        },
+        "settings": {"duration": {"$ref": "#/$defs/positive_setting"},
+                     "tolerance": {"$ref": "#/$defs/positive_setting"}},
+        "required": ["duration", "tolerance"],
+        "case": {"required": ["feature_point"],
+                 "properties": {"feature_point": {"type": "string"}, "figure": {"type": "string"},
+                                "claims": {"type": "object", "additionalProperties": False,
+                                           "properties": {"settling_time": {"type": "string"}}}}},
     },
 }
 

@@ -90,7 +90,7 @@ def test_a_bad_slice_or_schema_is_refused(tmp_path):
     for bad in (dict(DECL, slice="some"), dict(DECL, schema=["cases"])):
         path = _module(tmp_path, "bad", bad)
         with pytest.raises(ValueError, match=r"'slice' must be one of \['case', 'all'\] and "
-                                             r"'schema' a dict"):
+                                             r"'schema' a dict \{'settings'"):
             read_study_declaration(path, "dualspin.studies.bad")
 
 

@@ -75,7 +75,7 @@ def study_schema(schema: dict) -> dict:
     studies = out.setdefault("properties", {}).setdefault("studies", {})
     blocks = studies.setdefault("properties", {})
     for name, declared in study_catalog().items():
-        blocks.setdefault(name, copy.deepcopy(_plain(declared.schema)))
+        blocks.setdefault(name, copy.deepcopy(_plain(declared.block_schema())))
     return out
 
 

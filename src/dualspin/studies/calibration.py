@@ -50,57 +50,42 @@ STUDY_DECLARATION = {
     "runs": "calibrate",
     "order": 3,
     "title": "Calibration of omitted rocket parameters against Table 3",
-    # The study's block of the configuration: a JSON schema, its $refs to the definitions
-    # of dualspin/data/config.schema.yaml.
-    "slice": "all",
+    "slice": "all",      # a calibration reads every feature point
+    # Its configuration block: the settings (JSON schemas, their $refs to the definitions
+    # of dualspin/data/config.schema.yaml), those required, and one case's keys.
     "schema": {
-        "type": "object",
-        "additionalProperties": False,
-        "required": ["cases"],
-        "properties": {
-            "cases": {
-                "type": "object",
-                "propertyNames": {"$ref": "#/$defs/case_name"},
-                "additionalProperties": {
-                    "type": "object",
-                    "additionalProperties": False,
-                    "required": ["fit", "exclude", "rounding", "perturbations", "seed"],
-                    "properties": {
-                        "fit": {
-                            "type": "array",
-                            "minItems": 1,
-                            "uniqueItems": True,
-                            "items": {"enum": ["mass", "length", "diameter", "canard_spin_momentum"]},
-                        },
-                        "checks": {
-                            "type": "array",
-                            "items": {
-                                "type": "object",
-                                "additionalProperties": False,
-                                "required": ["free"],
-                                "properties": {
-                                    "free": {
-                                        "enum": [
-                                            "mass",
-                                            "length",
-                                            "diameter",
-                                            "canard_spin_momentum",
-                                            "cm_magnus",
-                                            "cm_q",
-                                            "cm_alpha",
-                                            "cl_alpha",
-                                        ],
-                                    },
-                                    "feature_point": {"type": "string"},
-                                },
+        "settings": {},
+        "required": [],
+        "case": {
+            "required": ["fit", "exclude", "rounding", "perturbations", "seed"],
+            "properties": {
+                "fit": {
+                    "type": "array",
+                    "minItems": 1,
+                    "uniqueItems": True,
+                    "items": {"enum": ["mass", "length", "diameter", "canard_spin_momentum"]},
+                },
+                "checks": {
+                    "type": "array",
+                    "items": {
+                        "type": "object",
+                        "additionalProperties": False,
+                        "required": ["free"],
+                        "properties": {
+                            "free": {
+                                "enum": [
+                                    "mass", "length", "diameter", "canard_spin_momentum", "cm_magnus",
+                                    "cm_q", "cm_alpha", "cl_alpha",
+                                ],
                             },
+                            "feature_point": {"type": "string"},
                         },
-                        "exclude": {"type": "array", "items": {"type": "string"}},
-                        "rounding": {"type": "number", "exclusiveMinimum": 0},
-                        "perturbations": {"type": "integer", "minimum": 0, "maximum": 100000},
-                        "seed": {"type": "integer", "minimum": 0},
                     },
                 },
+                "exclude": {"type": "array", "items": {"type": "string"}},
+                "rounding": {"type": "number", "exclusiveMinimum": 0},
+                "perturbations": {"type": "integer", "minimum": 0, "maximum": 100000},
+                "seed": {"type": "integer", "minimum": 0},
             },
         },
     },

@@ -12,7 +12,12 @@ A study module declares itself in one module-level literal, ``STUDY_DECLARATION`
         "setting_units": {},                      # optional: see below
         "integrates": [],                         # optional: see below
         "slice": "case",                          # optional: see below
-        "schema": {...},                          # the JSON schema of its configuration block
+        "schema": {                               # its configuration block (below)
+            "settings": {"max_steps": {"type": "integer", "minimum": 1}},
+            "required": [],
+            "case": {"required": ["feature_point", "wy2", "wz2"],
+                     "properties": {"feature_point": {"type": "string"}, ...}},
+        },
     }
 
 ``setting_units`` names the unit of each setting of the study's block or of its cases
@@ -23,10 +28,13 @@ lists the compiled drivers its cases integrate with, of their model: ``trajector
 ``variational`` (the variational equations); :mod:`dualspin.studies.kernels` compiles
 them before the study's jobs start.  ``slice`` says which feature points a case's job
 reads: ``"case"`` (the default) those its case names (``feature_point`` and a
-comparison's), ``"all"`` every one.  ``schema`` is the JSON schema of the study's block of
-the configuration (its ``$ref`` name the definitions of ``dualspin/data/config.schema.yaml``,
-whose ``studies`` the validation fills with these, :func:`dualspin.config.study_schema`);
-the keys it gives a case are the settings, overrides and claims the study reads.  The title becomes
+comparison's), ``"all"`` every one.  ``schema`` is the study's block of the configuration: its
+settings (each a JSON schema; ``$ref`` names the definitions of
+``dualspin/data/config.schema.yaml``), which of them are required, and the keys of one
+case (``required`` and ``properties``: the case's settings, overrides and claims).
+:meth:`StudyDeclaration.block_schema` wraps them in the JSON schema of the block, no
+other key allowed, cases named by ``$defs/case_name``; the validation puts it under
+``studies`` (:func:`dualspin.config.study_schema`).  The title becomes
 the ``title`` attribute of every NetCDF file the study writes and its line in
 ``dualspin run --help``.  Being a literal, the declaration is read from the
 source (:func:`dualspin.sources.module_literal`): the registry of studies, the command
@@ -56,7 +64,8 @@ _FIELDS = ("name", "runs", "order", "title")
 _OPTIONAL = ("setting_units", "integrates", "slice", "schema")
 _SLICES = ("case", "all")
 #: The block of a study that declares no schema: any mapping with cases.
-_ANY_BLOCK = {"type": "object", "required": ["cases"]}
+_ANY_BLOCK = {"settings": {}, "required": [], "case": {"required": [], "properties": {}},
+              "any": True}
 _KINDS = ("trajectories", "sections", "variational")
 
 
@@ -73,6 +82,22 @@ class StudyDeclaration:
     integrates: tuple[str, ...] = ()   # the kinds of compiled driver its cases use
     slice: str = "case"                # which feature points a case's job reads
     schema: Mapping = field(default_factory=lambda: MappingProxyType(_ANY_BLOCK))
+
+    def block_schema(self) -> dict:
+        """The JSON schema of the study's configuration block (module notes); a study
+        that declares no schema accepts any mapping with cases."""
+        s = self.schema
+        if s.get("any"):
+            return {"type": "object", "required": ["cases"]}
+        case = {"type": "object", "additionalProperties": False,
+                "required": list(s["case"]["required"]),
+                "properties": dict(s["case"]["properties"])}
+        return {"type": "object", "additionalProperties": False,
+                "required": [*s["required"], "cases"],
+                "properties": {**s["settings"],
+                               "cases": {"type": "object",
+                                         "propertyNames": {"$ref": "#/$defs/case_name"},
+                                         "additionalProperties": case}}}
 
 
 def read_study_declaration(path: str | Path, module: str) -> StudyDeclaration | None:
@@ -93,10 +118,12 @@ def read_study_declaration(path: str | Path, module: str) -> StudyDeclaration | 
     if not (isinstance(kinds, list) and set(kinds) <= set(_KINDS)):
         raise ValueError(f"{path}: {DECLARATION_NAME}: 'integrates' must be a list of "
                          f"{list(_KINDS)}, got {kinds!r}")
-    if value.get("slice", "case") not in _SLICES or not isinstance(value.get("schema", {}), dict):
+    schema = value.get("schema", _ANY_BLOCK)
+    if value.get("slice", "case") not in _SLICES or not _is_block(schema):
         raise ValueError(f"{path}: {DECLARATION_NAME}: 'slice' must be one of {list(_SLICES)} "
-                         f"and 'schema' a dict, got {value.get('slice')!r}, "
-                         f"{type(value.get('schema')).__name__}")
+                         "and 'schema' a dict {'settings': {name: schema}, 'required': [names], "
+                         "'case': {'required': [keys], 'properties': {key: schema}}}, got "
+                         f"{value.get('slice')!r}, {schema!r}")
     text = [key for key in ("name", "runs", "title") if not (isinstance(value[key], str)
                                                              and value[key].strip())]
     if text or not isinstance(value["order"], int | float):
@@ -104,8 +131,17 @@ def read_study_declaration(path: str | Path, module: str) -> StudyDeclaration | 
                          f"{'non-empty strings' if text else 'a number'}, got {value!r}")
     return StudyDeclaration(value["name"], module, value["runs"], float(value["order"]),
                             " ".join(value["title"].split()), MappingProxyType(dict(units)),
-                            tuple(kinds), value.get("slice", "case"),
-                            value.get("schema", _ANY_BLOCK))
+                            tuple(kinds), value.get("slice", "case"), schema)
+
+
+def _is_block(schema) -> bool:
+    """Whether ``schema`` has the form of a declared configuration block (module notes)."""
+    if not isinstance(schema, dict) or not {"settings", "required", "case"} <= set(schema):
+        return False
+    case = schema["case"]
+    return (isinstance(schema["settings"], dict) and isinstance(schema["required"], list)
+            and isinstance(case, dict) and isinstance(case.get("required"), list)
+            and isinstance(case.get("properties"), dict))
 
 
 @lru_cache(maxsize=None)

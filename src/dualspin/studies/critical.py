@@ -47,29 +47,19 @@ STUDY_DECLARATION = {
     "title": "Trajectory near the static-moment threshold (Fig. 12)",
     "setting_units": {"duration": "s", "sample_interval": "s"},
     "integrates": ["trajectories"],
-    # The study's block of the configuration: a JSON schema, its $refs to the definitions
-    # of dualspin/data/config.schema.yaml.
+    # Its configuration block: the settings (JSON schemas, their $refs to the definitions
+    # of dualspin/data/config.schema.yaml), those required, and one case's keys.
     "schema": {
-        "type": "object",
-        "additionalProperties": False,
-        "required": ["cases"],
-        "properties": {
-            "max_steps": {"type": "integer", "minimum": 1},
-            "cases": {
-                "type": "object",
-                "propertyNames": {"$ref": "#/$defs/case_name"},
-                "additionalProperties": {
-                    "type": "object",
-                    "additionalProperties": False,
-                    "required": ["feature_point", "fixed", "duration", "sample_interval"],
-                    "properties": {
-                        "feature_point": {"type": "string"},
-                        "figure": {"type": "string"},
-                        "fixed": {"$ref": "#/$defs/overrides"},
-                        "duration": {"$ref": "#/$defs/positive_setting"},
-                        "sample_interval": {"$ref": "#/$defs/positive_setting"},
-                    },
-                },
+        "settings": {"max_steps": {"type": "integer", "minimum": 1}},
+        "required": [],
+        "case": {
+            "required": ["feature_point", "fixed", "duration", "sample_interval"],
+            "properties": {
+                "feature_point": {"type": "string"},
+                "figure": {"type": "string"},
+                "fixed": {"$ref": "#/$defs/overrides"},
+                "duration": {"$ref": "#/$defs/positive_setting"},
+                "sample_interval": {"$ref": "#/$defs/positive_setting"},
             },
         },
     },

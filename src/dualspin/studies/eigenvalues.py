@@ -27,27 +27,15 @@ STUDY_DECLARATION = {
     "runs": "equilibrium_eigenvalues",
     "order": 2,
     "title": "Jacobian eigenvalues at the equilibrium under wind (Table 3)",
-    # The study's block of the configuration: a JSON schema, its $refs to the definitions
-    # of dualspin/data/config.schema.yaml.
+    # Its configuration block: the settings (JSON schemas, their $refs to the definitions
+    # of dualspin/data/config.schema.yaml), those required, and one case's keys.
     "schema": {
-        "type": "object",
-        "additionalProperties": False,
-        "required": ["cases"],
-        "properties": {
-            "cases": {
-                "type": "object",
-                "propertyNames": {"$ref": "#/$defs/case_name"},
-                "additionalProperties": {
-                    "type": "object",
-                    "additionalProperties": False,
-                    "required": ["feature_point", "wy2", "wz2"],
-                    "properties": {
-                        "feature_point": {"type": "string"},
-                        "wy2": {"type": "number"},
-                        "wz2": {"type": "number"},
-                    },
-                },
-            },
+        "settings": {},
+        "required": [],
+        "case": {
+            "required": ["feature_point", "wy2", "wz2"],
+            "properties": {"feature_point": {"type": "string"}, "wy2": {"type": "number"},
+                           "wz2": {"type": "number"}},
         },
     },
 }

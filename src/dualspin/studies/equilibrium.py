@@ -33,32 +33,23 @@ STUDY_DECLARATION = {
     "order": 1,
     "title": "Equilibrium of the angular motion versus wind speed (Fig. 4)",
     "setting_units": {"max": "m s-1", "step": "m s-1"},
-    # The study's block of the configuration: a JSON schema, its $refs to the definitions
-    # of dualspin/data/config.schema.yaml.
+    # Its configuration block: the settings (JSON schemas, their $refs to the definitions
+    # of dualspin/data/config.schema.yaml), those required, and one case's keys.
     "schema": {
-        "type": "object",
-        "additionalProperties": False,
-        "required": ["cases"],
-        "properties": {
-            "cases": {
-                "type": "object",
-                "propertyNames": {"$ref": "#/$defs/case_name"},
-                "additionalProperties": {
+        "settings": {},
+        "required": [],
+        "case": {
+            "required": ["feature_point", "component", "max", "step"],
+            "properties": {
+                "feature_point": {"type": "string"},
+                "component": {"enum": ["wy2", "wz2"]},
+                "max": {"$ref": "#/$defs/positive_setting"},
+                "step": {"$ref": "#/$defs/positive_setting"},
+                "compare": {
                     "type": "object",
                     "additionalProperties": False,
-                    "required": ["feature_point", "component", "max", "step"],
-                    "properties": {
-                        "feature_point": {"type": "string"},
-                        "component": {"enum": ["wy2", "wz2"]},
-                        "max": {"$ref": "#/$defs/positive_setting"},
-                        "step": {"$ref": "#/$defs/positive_setting"},
-                        "compare": {
-                            "type": "object",
-                            "additionalProperties": False,
-                            "required": ["feature_point", "claim"],
-                            "properties": {"feature_point": {"type": "string"}, "claim": {"type": "string"}},
-                        },
-                    },
+                    "required": ["feature_point", "claim"],
+                    "properties": {"feature_point": {"type": "string"}, "claim": {"type": "string"}},
                 },
             },
         },

@@ -76,22 +76,10 @@ STUDY_DECLARATION = {
                       "protocol_transient": "s", "protocol_sample_interval": "s",
                       "long_duration": "s"},
     "integrates": ["trajectories", "variational"],
-    # The study's block of the configuration: a JSON schema, its $refs to the definitions
-    # of dualspin/data/config.schema.yaml.
+    # Its configuration block: the settings (JSON schemas, their $refs to the definitions
+    # of dualspin/data/config.schema.yaml), those required, and one case's keys.
     "schema": {
-        "type": "object",
-        "additionalProperties": False,
-        "required": [
-            "branch",
-            "portrait_density",
-            "protocol_duration",
-            "protocol_transient",
-            "protocol_sample_interval",
-            "long_duration",
-            "cycle_steps",
-            "cases",
-        ],
-        "properties": {
+        "settings": {
             "branch": {
                 "type": "object",
                 "additionalProperties": False,
@@ -111,44 +99,43 @@ STUDY_DECLARATION = {
             "long_duration": {"$ref": "#/$defs/positive_setting"},
             "cycle_steps": {"type": "integer", "minimum": 0, "maximum": 10000},
             "max_steps": {"type": "integer", "minimum": 1},
-            "cases": {
-                "type": "object",
-                "propertyNames": {"$ref": "#/$defs/case_name"},
-                "additionalProperties": {
+        },
+        "required": [
+            "branch", "portrait_density", "protocol_duration", "protocol_transient",
+            "protocol_sample_interval", "long_duration", "cycle_steps",
+        ],
+        "case": {
+            "required": [],
+            "properties": {
+                "model": {"$ref": "#/$defs/model_name"},
+                "feature_point": {"type": "string"},
+                "figure": {"$ref": "#/$defs/figure_names"},
+                "fixed": {"$ref": "#/$defs/model_overrides"},
+                "branch": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "required": ["parameter", "start", "stop", "step", "unit"],
+                    "properties": {
+                        "parameter": {"$ref": "#/$defs/parameter_name"},
+                        "start": {"type": "number"},
+                        "stop": {"type": "number"},
+                        "step": {"type": "number", "exclusiveMinimum": 0},
+                        "unit": {"type": "string"},
+                    },
+                },
+                "portrait_value": {"$ref": "#/$defs/setting"},
+                "cycle_steps": {"type": "integer", "minimum": 0, "maximum": 10000},
+                "claims": {
                     "type": "object",
                     "additionalProperties": False,
                     "properties": {
-                        "model": {"$ref": "#/$defs/model_name"},
-                        "feature_point": {"type": "string"},
-                        "figure": {"$ref": "#/$defs/figure_names"},
-                        "fixed": {"$ref": "#/$defs/model_overrides"},
-                        "branch": {
-                            "type": "object",
-                            "additionalProperties": False,
-                            "required": ["parameter", "start", "stop", "step", "unit"],
-                            "properties": {
-                                "parameter": {"$ref": "#/$defs/parameter_name"},
-                                "start": {"type": "number"},
-                                "stop": {"type": "number"},
-                                "step": {"type": "number", "exclusiveMinimum": 0},
-                                "unit": {"type": "string"},
-                            },
-                        },
-                        "portrait_value": {"$ref": "#/$defs/setting"},
-                        "cycle_steps": {"type": "integer", "minimum": 0, "maximum": 10000},
-                        "claims": {
-                            "type": "object",
-                            "additionalProperties": False,
-                            "properties": {
-                                "hopf_point": {"type": "string"},
-                                "closed_form": {"type": "string"},
-                                "cycle_amplitude": {"type": "string"},
-                                "protocol_amplitude": {"type": "string"},
-                                "lyapunov": {"type": "string"},
-                                "fold": {"type": "string"},
-                                "wind_shift": {"type": "string"},
-                            },
-                        },
+                        "hopf_point": {"type": "string"},
+                        "closed_form": {"type": "string"},
+                        "cycle_amplitude": {"type": "string"},
+                        "protocol_amplitude": {"type": "string"},
+                        "lyapunov": {"type": "string"},
+                        "fold": {"type": "string"},
+                        "wind_shift": {"type": "string"},
                     },
                 },
             },

@@ -46,28 +46,20 @@ STUDY_DECLARATION = {
     "title": "Phase trajectories of the angular motion under steady wind (Fig. 3)",
     "setting_units": {"duration": "s", "sample_interval": "s"},
     "integrates": ["trajectories"],
-    # The study's block of the configuration: a JSON schema, its $refs to the definitions
-    # of dualspin/data/config.schema.yaml.
+    # Its configuration block: the settings (JSON schemas, their $refs to the definitions
+    # of dualspin/data/config.schema.yaml), those required, and one case's keys.
     "schema": {
-        "type": "object",
-        "additionalProperties": False,
-        "required": ["duration", "sample_interval", "cases"],
-        "properties": {
+        "settings": {
             "duration": {"$ref": "#/$defs/positive_setting"},
             "sample_interval": {"$ref": "#/$defs/positive_setting"},
             "max_steps": {"type": "integer", "minimum": 1},
-            "cases": {
-                "type": "object",
-                "propertyNames": {"$ref": "#/$defs/case_name"},
-                "additionalProperties": {
-                    "type": "object",
-                    "additionalProperties": False,
-                    "required": ["feature_point", "winds"],
-                    "properties": {
-                        "feature_point": {"type": "string"},
-                        "winds": {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/wind_pair"}},
-                    },
-                },
+        },
+        "required": ["duration", "sample_interval"],
+        "case": {
+            "required": ["feature_point", "winds"],
+            "properties": {
+                "feature_point": {"type": "string"},
+                "winds": {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/wind_pair"}},
             },
         },
     },

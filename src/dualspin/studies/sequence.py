@@ -58,46 +58,38 @@ STUDY_DECLARATION = {
     "setting_units": {"duration": "s", "transient": "s", "sample_interval": "s",
                       "settle_tolerance": "deg"},
     "integrates": ["sections"],
-    # The study's block of the configuration: a JSON schema, its $refs to the definitions
-    # of dualspin/data/config.schema.yaml.
+    # Its configuration block: the settings (JSON schemas, their $refs to the definitions
+    # of dualspin/data/config.schema.yaml), those required, and one case's keys.
     "schema": {
-        "type": "object",
-        "additionalProperties": False,
-        "required": ["duration", "transient", "sample_interval", "settle_tolerance", "cases"],
-        "properties": {
+        "settings": {
             "duration": {"$ref": "#/$defs/positive_setting"},
             "transient": {"$ref": "#/$defs/nonnegative_setting"},
             "sample_interval": {"$ref": "#/$defs/positive_setting"},
             "settle_tolerance": {"$ref": "#/$defs/positive_setting"},
             "max_steps": {"type": "integer", "minimum": 1},
-            "cases": {
-                "type": "object",
-                "propertyNames": {"$ref": "#/$defs/case_name"},
-                "additionalProperties": {
+        },
+        "required": ["duration", "transient", "sample_interval", "settle_tolerance"],
+        "case": {
+            "required": ["component", "sweep"],
+            "properties": {
+                "model": {"$ref": "#/$defs/model_name"},
+                "feature_point": {"type": "string"},
+                "figure": {"$ref": "#/$defs/figure_names"},
+                "panel": {"type": "string"},
+                "component": {"$ref": "#/$defs/parameter_name"},
+                "fixed": {"$ref": "#/$defs/model_overrides"},
+                "sweep": {"$ref": "#/$defs/sequence_sweep"},
+                "settle_tolerance": {"$ref": "#/$defs/positive_setting"},
+                "duration": {"$ref": "#/$defs/positive_setting"},
+                "transient": {"$ref": "#/$defs/nonnegative_setting"},
+                "sample_interval": {"$ref": "#/$defs/positive_setting"},
+                "claims": {
                     "type": "object",
                     "additionalProperties": False,
-                    "required": ["component", "sweep"],
                     "properties": {
-                        "model": {"$ref": "#/$defs/model_name"},
-                        "feature_point": {"type": "string"},
-                        "figure": {"$ref": "#/$defs/figure_names"},
-                        "panel": {"type": "string"},
-                        "component": {"$ref": "#/$defs/parameter_name"},
-                        "fixed": {"$ref": "#/$defs/model_overrides"},
-                        "sweep": {"$ref": "#/$defs/sequence_sweep"},
-                        "settle_tolerance": {"$ref": "#/$defs/positive_setting"},
-                        "duration": {"$ref": "#/$defs/positive_setting"},
-                        "transient": {"$ref": "#/$defs/nonnegative_setting"},
-                        "sample_interval": {"$ref": "#/$defs/positive_setting"},
-                        "claims": {
-                            "type": "object",
-                            "additionalProperties": False,
-                            "properties": {
-                                "onset": {"type": "string"},
-                                "divergence": {"type": "string"},
-                                "no_divergence": {"type": "string"},
-                            },
-                        },
+                        "onset": {"type": "string"},
+                        "divergence": {"type": "string"},
+                        "no_divergence": {"type": "string"},
                     },
                 },
             },

@@ -46,42 +46,34 @@ STUDY_DECLARATION = {
     "title": "Critical parameter values for divergence of the angular motion (section 4.4)",
     "setting_units": {"end_time": "s", "max_end_time": "s"},
     "integrates": ["trajectories"],
-    # The study's block of the configuration: a JSON schema, its $refs to the definitions
-    # of dualspin/data/config.schema.yaml.
+    # Its configuration block: the settings (JSON schemas, their $refs to the definitions
+    # of dualspin/data/config.schema.yaml), those required, and one case's keys.
     "schema": {
-        "type": "object",
-        "additionalProperties": False,
-        "required": ["end_time", "max_end_time", "convergence", "cases"],
-        "properties": {
+        "settings": {
             "end_time": {"$ref": "#/$defs/positive_setting"},
             "max_end_time": {"$ref": "#/$defs/positive_setting"},
             "convergence": {"type": "number", "exclusiveMinimum": 0, "maximum": 1},
             "max_steps": {"type": "integer", "minimum": 1},
-            "cases": {
-                "type": "object",
-                "propertyNames": {"$ref": "#/$defs/case_name"},
-                "additionalProperties": {
-                    "type": "object",
-                    "additionalProperties": False,
-                    "required": ["feature_point", "variants"],
-                    "properties": {
-                        "feature_point": {"type": "string"},
-                        "figure": {"type": "string"},
-                        "order_claim": {"type": "string"},
-                        "variants": {
-                            "type": "array",
-                            "minItems": 1,
-                            "items": {
-                                "type": "object",
-                                "additionalProperties": False,
-                                "required": ["claim", "sweep"],
-                                "properties": {
-                                    "claim": {"type": "string"},
-                                    "panel": {"type": "string"},
-                                    "fixed": {"$ref": "#/$defs/overrides"},
-                                    "sweep": {"$ref": "#/$defs/threshold_sweep"},
-                                },
-                            },
+        },
+        "required": ["end_time", "max_end_time", "convergence"],
+        "case": {
+            "required": ["feature_point", "variants"],
+            "properties": {
+                "feature_point": {"type": "string"},
+                "figure": {"type": "string"},
+                "order_claim": {"type": "string"},
+                "variants": {
+                    "type": "array",
+                    "minItems": 1,
+                    "items": {
+                        "type": "object",
+                        "additionalProperties": False,
+                        "required": ["claim", "sweep"],
+                        "properties": {
+                            "claim": {"type": "string"},
+                            "panel": {"type": "string"},
+                            "fixed": {"$ref": "#/$defs/overrides"},
+                            "sweep": {"$ref": "#/$defs/threshold_sweep"},
                         },
                     },
                 },
