@@ -180,8 +180,9 @@ def model_hopf_sentences(entry: DatasetEntry) -> list[str]:
             f"{read_value(ds, 'hopf_frequency').text()}")
     if f"closed_form_{name}" in ds.variables:
         exact = scalar_value(ds, f"closed_form_{name}")
-        text += (f"; the closed form gives {num(exact, 10)}, a relative difference of "
-                 f"{abs(found - exact) / abs(exact):.1e}" if exact else "")
+        rel = abs(found - exact) / abs(exact) if exact else math.nan
+        text += (f"; the closed form gives {num(exact, 10)}, "
+                 + ("the same value" if rel == 0 else f"a relative difference of {rel:.1e}"))
     l1 = scalar_value(ds, "first_lyapunov")
     kind = str(ds.attrs.get("criticality", "")).strip()
     if math.isfinite(l1):

@@ -541,6 +541,7 @@ def _dataset(model, name, mu, branch, modes, hopf, cycles, portrait_time, portra
     return xr.Dataset(data, coords=coords, attrs={
         "model": model.name, "parameter": name,
         "feature_point": spec.get("feature_point", ""), "case": case,
+        "figure": spec.get("figure", ""),
         "criticality": hopf.criticality if hopf else "none",
         f"portrait_{name}": mu_p, "initial_state": str(x0.tolist()),
         "cycle_stop_reason": cycles.stop_reason if cycles is not None else "not continued",
