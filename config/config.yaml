@@ -240,6 +240,15 @@ studies:
                       portrait_value: {value: 2.3, unit: "1"},
                       claims: {closed_form: brusselator.hopf.b, lyapunov: brusselator.first_lyapunov}}
 
+  # Beyond the paper: McCoy's classical stability factors Sg = P^2/(4M) and Sd = 2T/H of the
+  # undisturbed flight (no wind) at every feature point and along the density, and the
+  # stability boundary 1/Sg = Sd(2 - Sd) against the Hopf point (docs/linear_theory.md).
+  stability_factors:
+    cases:
+      fp1_density: {feature_point: FP1, figure: stability_diagram,
+                    sweep: {parameter: density, start: 1.2, stop: 0.1, step: 0.01, unit: kg m-3},
+                    claims: {boundary: consistency.mccoy.fp1.hopf}}
+
   # Fig. 12: the trajectory near the static-moment threshold, with the angle delta_c at which
   # the total static moment changes sign and the oscillation amplitude delta_m.
   critical_trajectory:

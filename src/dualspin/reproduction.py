@@ -106,7 +106,16 @@ def _tolerance_text(value: float, kind: str, unit: str) -> str:
     return kind if kind in ("check", "sign") else ""
 
 
-def _verdict(paper: float, reproduced: float, passed: float, tol: float, kind: str) -> str:
+#: Claim ids of the consistency checks the pipeline states of itself: two of its own
+#: results that must agree (verdict ``consistent`` or ``inconsistent``), not the paper's.
+CONSISTENCY_PREFIX = "consistency."
+
+
+def _verdict(paper: float, reproduced: float, passed: float, tol: float, kind: str,
+             consistency: bool = False) -> str:
+    if consistency:
+        return ("consistent" if passed == 1.0 else "inconsistent") if np.isfinite(passed) \
+            else "pending"
     if not np.isfinite(reproduced) and not np.isfinite(passed):
         return "pending"
     if kind == "check" or (not np.isfinite(paper) and np.isfinite(passed)):
@@ -156,7 +165,8 @@ def reproduction_table(claims: pd.DataFrame, paper: pd.DataFrame | None = None) 
             "claim": cid, "paper": pv, "reproduced": rv, "unit": unit,
             "abs_diff": abs_diff, "rel_diff": rel_diff,
             "tolerance": _tolerance_text(tol, kind, unit) if p is not None else "",
-            "verdict": _verdict(pv, rv, passed, tol, kind),
+            "verdict": _verdict(pv, rv, passed, tol, kind,
+                                consistency=p is None and cid.startswith(CONSISTENCY_PREFIX)),
             "note": "; ".join(notes),
             "expect": str(p["expect"]) if p is not None else "",
             "statement": str(p["statement"]) if p is not None else "",
@@ -167,10 +177,12 @@ def reproduction_table(claims: pd.DataFrame, paper: pd.DataFrame | None = None) 
 def failed_claims(table: pd.DataFrame, *, strict: bool = False) -> pd.DataFrame:
     """Rows the paper expects to reproduce that deviate (and, if ``strict``, are pending);
     with ``strict`` also the checks of the pipeline's own that are not the paper's (no
-    ``expect``) and fail: a model's Hopf point against its closed form, for one."""
+    ``expect``) and fail: a model's Hopf point against its closed form, or a consistency
+    check (``consistency.*``, verdict ``inconsistent``)."""
     bad = {"deviates", "pending"} if strict else {"deviates"}
     paper = (table["expect"] == "reproduce") & table["verdict"].isin(bad)
-    own = (table["expect"] == "") & (table["verdict"] == "deviates") if strict else False
+    own = ((table["expect"] == "") & table["verdict"].isin(["deviates", "inconsistent"])
+           if strict else False)
     return table[paper | own]
 
 

@@ -56,6 +56,8 @@ VERDICT_TEXT = {
     "deviates": "outside the tolerance, or the stated direction or check fails",
     "recorded": "computed, with no paper value to compare",
     "pending": "a claim of the paper that no configured study computes",
+    "consistent": "a check of the pipeline against itself (not the paper's) that holds",
+    "inconsistent": "a check of the pipeline against itself that fails",
 }
 
 #: The checks of the table in words, by claim id: (pattern, what holds, how the value is

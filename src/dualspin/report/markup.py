@@ -37,7 +37,8 @@ def esc(text) -> str:
 def verdict_badge(verdict: str) -> str:
     """A coloured label for a verdict (the colour repeats the word, never replaces it)."""
     v = str(verdict or "").strip() or "none"
-    css = v if v in ("reproduced", "deviates", "recorded", "pending") else "other"
+    css = {"consistent": "reproduced", "inconsistent": "deviates"}.get(v, v)
+    css = css if css in ("reproduced", "deviates", "recorded", "pending") else "other"
     return f'<span class="verdict verdict-{css}">{esc(v)}</span>'
 
 
