@@ -36,6 +36,7 @@ def build_report(inputs: ReportInputs, generated: dt.datetime | None = None) -> 
         sections.contents(),
         sections.reproduction(inputs),
         sections.figures(inputs),
+        sections.beyond(inputs),
         sections.hopf(inputs),
         sections.parameters(inputs),
         sections.calibration(inputs),

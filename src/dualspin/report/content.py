@@ -33,11 +33,13 @@ class FigureInfo:
     paper: str
     claims: str
     figures: tuple[str, ...] = ()
+    category: str = ""
 
 
 #: Every figure of the report, in the paper's order, from the declarations of the figure
 #: modules (:mod:`dualspin.figures.catalog`).
-FIGURE_INFO = tuple(FigureInfo(d.name, d.title, d.shows, d.paper, d.claims, d.figures)
+FIGURE_INFO = tuple(FigureInfo(d.name, d.title, d.shows, d.paper, d.claims, d.figures,
+                               d.category)
                     for d in figure_catalog().values())
 
 #: Leading number of a paper section -> its title in the report.

@@ -35,20 +35,22 @@ from .trajectories import solver_failures
 from .units import num, unit_label
 from .values import Reading
 
-__all__ = ["SECTIONS", "header", "contents", "reproduction", "not_computed", "figures", "hopf",
+__all__ = ["SECTIONS", "header", "contents", "reproduction", "not_computed", "figures", "beyond",
+           "hopf",
            "parameters", "calibration", "provenance", "number_cell"]
 
 #: (id, heading) of the report's sections, in page order.
 SECTIONS = (("reproduction", "Reproduction table"), ("figures", "Figures"),
+            ("beyond", "Beyond the paper"),
             ("hopf", "The Hopf question: rigorous analysis and the paper's protocol"),
             ("parameters", "Parameters and their provenance"),
             ("calibration", "Calibration of the omitted parameters"),
             ("provenance", "Provenance of this run"))
 
 
-def _section(index: int, parts: list[str]) -> str:
-    """``<section id=key>`` with the heading of :data:`SECTIONS` [index] around ``parts``."""
-    key, title = SECTIONS[index]
+def _section(key: str, parts: list[str]) -> str:
+    """``<section id=key>`` with the heading :data:`SECTIONS` gives ``key`` around ``parts``."""
+    title = dict(SECTIONS)[key]
     return f'<section id="{key}"><h2>{esc(title)}</h2>{"".join(parts)}</section>'
 
 
@@ -111,7 +113,7 @@ def reproduction(inputs: ReportInputs) -> str:
                      f"{esc(verdict_tally(group.rows))}</p>")
         parts.append(claim_table(group.rows))
     parts.append(not_computed(inputs))
-    return _section(0, parts)
+    return _section("reproduction", parts)
 
 
 def not_computed(inputs: ReportInputs) -> str:
@@ -174,6 +176,36 @@ def _figure_block(info: FigureInfo, inputs: ReportInputs) -> str:
     return block + "</section>"
 
 
+#: The category that opens the figures of the section "Beyond the paper".
+BEYOND = "Beyond the paper"
+
+
+def _is_beyond(info: FigureInfo) -> bool:
+    return info.category.startswith(BEYOND)
+
+
+def _drawn(inputs: ReportInputs, *, beyond: bool) -> list[str]:
+    """The figures of this run, in the declared order (any unknown one last), of the
+    section "Beyond the paper" or of the paper's."""
+    known = [info.name for info in FIGURE_INFO]
+    names = [n for n in known if n in inputs.figures] + \
+        [n for n in inputs.figures if n not in known]
+    return [n for n in names if _is_beyond(figure_info(n)) == beyond]
+
+
+def beyond(inputs: ReportInputs) -> str:
+    """The figures beyond the paper (category "Beyond the paper: ..."): each with what it
+    shows, how it was computed and the checks it carries."""
+    names = _drawn(inputs, beyond=True)
+    parts = ["<p>Questions the paper does not ask, answered by the same engine: each figure "
+             "with what it shows and how it was computed, and the checks of the pipeline "
+             "against itself or against closed forms that it carries.</p>"]
+    parts += [_figure_block(figure_info(name), inputs) for name in names]
+    if not names:
+        parts.append(_notice("This run draws no figure beyond the paper."))
+    return _section("beyond", parts)
+
+
 def figures(inputs: ReportInputs) -> str:
     """Each figure beside what the paper says about it and what the pipeline found."""
     parts = [
@@ -184,16 +216,14 @@ def figures(inputs: ReportInputs) -> str:
     tally = solver_failures(inputs)
     if tally:
         parts.append(f'<p id="solver-failures">{esc(tally)}</p>')
-    known = [info.name for info in FIGURE_INFO]
-    names = [n for n in known if n in inputs.figures] + \
-        [n for n in inputs.figures if n not in known]
-    parts += [_figure_block(figure_info(name), inputs) for name in names]
-    missing = [info for info in FIGURE_INFO if info.name not in inputs.figures]
+    parts += [_figure_block(figure_info(name), inputs) for name in _drawn(inputs, beyond=False)]
+    missing = [info for info in FIGURE_INFO
+               if info.name not in inputs.figures and not _is_beyond(info)]
     if missing:
         items = "".join(f"<li>{esc(info.title)}</li>" for info in missing)
         parts.append("<h3>Figures not made in this run</h3><p>The configuration of this run "
                      f"defines no cases for these figures:</p><ul>{items}</ul>")
-    return _section(1, parts)
+    return _section("figures", parts)
 
 
 # ----------------------------------------------------------------- Hopf
@@ -227,7 +257,7 @@ def hopf(inputs: ReportInputs) -> str:
                              "pending."))
     if len(rows):
         parts.append(claim_table(rows, caption="the Hopf claims of the reproduction table"))
-    return _section(2, parts)
+    return _section("hopf", parts)
 
 
 # ----------------------------------------------------------------- parameters
@@ -245,7 +275,7 @@ def parameters(inputs: ReportInputs) -> str:
     """The rocket, feature points and initial state from the configuration, with provenance."""
     config = inputs.config
     if not config:
-        return _section(3, [_notice("No configuration was given to the report.")])
+        return _section("parameters", [_notice("No configuration was given to the report.")])
     parts = ["<p>Every value as the configuration gives it. Provenance: <em>paper</em> — "
              "printed in the paper (Table 1 unless the source says otherwise); "
              "<em>fitted</em> — recomputed by the calibration study against Table 3; "
@@ -259,7 +289,7 @@ def parameters(inputs: ReportInputs) -> str:
     if options:
         parts.append("<h3>Model options</h3>" + table(
             ("option", "value"), [[_code(k), esc(v)] for k, v in options.items()]))
-    return _section(3, parts)
+    return _section("parameters", parts)
 
 
 # ----------------------------------------------------------------- calibration
@@ -320,8 +350,8 @@ def calibration(inputs: ReportInputs) -> str:
              "<p>The paper omits the rocket's mass and reference length; the calibration study "
              "recomputes them by least squares on the eigenvalues of Table 3.</p>"]
     if not entries:
-        return _section(4, parts + [_notice("This run has no calibration output.")])
-    return _section(4, parts + [_calibration_case(entry) for entry in entries])
+        return _section("calibration", parts + [_notice("This run has no calibration output.")])
+    return _section("calibration", parts + [_calibration_case(entry) for entry in entries])
 
 
 # ----------------------------------------------------------------- provenance
@@ -357,4 +387,4 @@ def provenance(inputs: ReportInputs, generated: dt.datetime) -> str:
         parts.append("<details><summary>Every output with its configuration hash</summary>"
                      + table(("file", "study", "created [UTC]", "config_sha256"), detail)
                      + "</details>")
-    return _section(5, parts)
+    return _section("provenance", parts)
