@@ -254,3 +254,18 @@ def test_case_parameters_outside_the_model_are_refused(config, schema_path):
     assert ("'studies.critical_trajectory.cases.fp2_mz2_22p7.fixed.cm_alpha3' = -1.0: must be > 0"
             in msg)
     assert "parameter 'mass' = -4.0: must be a finite number > 0 [kg]" in msg
+
+
+def test_the_full_resolution_preset_is_an_overlay_that_validates_merged(schema_path):
+    """config/full.yaml holds only the keys it changes: read strictly as an overlay, and
+    valid once merged into config/config.yaml (as the workflow merges --configfile)."""
+    from conftest import ROOT
+    from snakemake.utils import update_config
+
+    base = cfg.load_config_or_overlay(ROOT / "config" / "config.yaml", schema_path)
+    overlay = cfg.load_config_or_overlay(ROOT / "config" / "full.yaml", schema_path)
+    assert set(overlay) == {"studies"}
+    update_config(base, overlay)
+    merged = cfg.validate(base, schema_path)
+    case = merged["studies"]["wind_direction"]["cases"]["fp2_mz2_30"]
+    assert case["directions"]["step"] == 5.0 and case["speed"]["upper"] == 120.0

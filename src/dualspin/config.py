@@ -46,8 +46,8 @@ from .model.catalog import DEFAULT_MODEL, model_catalog
 from .strict_yaml import DuplicateKeyError, read_yaml
 from .studies.catalog import study_catalog
 
-__all__ = ["ConfigError", "load_config", "validate", "default_schema_path", "study_schema",
-           "BUDGET_UNITS"]
+__all__ = ["ConfigError", "load_config", "load_config_or_overlay", "validate",
+           "default_schema_path", "study_schema", "BUDGET_UNITS"]
 
 #: Files read here, part of the source digest of every module that imports this one.
 __data_files__ = ("data/config.schema.yaml",)
@@ -359,3 +359,25 @@ def load_config(path: str | Path, schema_path: str | Path | None = None) -> dict
     except OSError as exc:
         raise ConfigError(f"{path}: cannot be read: {exc.strerror or exc}") from None
     return validate(config, schema_path)
+
+
+def load_config_or_overlay(path: str | Path, schema_path: str | Path | None = None) -> dict:
+    """A configuration file: validated alone (:func:`load_config`) when it holds every
+    required top-level block; otherwise an *overlay*, such as ``config/full.yaml``, read
+    strictly (a key given twice is refused) and left to the validation of the
+    configuration it is merged into."""
+    try:
+        raw = read_yaml(path)
+    except DuplicateKeyError as exc:
+        raise ConfigError(f"invalid configuration:\n  {exc}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot be read: {exc.strerror or exc}") from None
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{path}: must be a mapping of configuration blocks, got "
+                          f"{type(raw).__name__}")
+    required = read_yaml(schema_path or default_schema_path()).get("required", [])
+    if all(key in raw for key in required):
+        return validate(raw, schema_path)
+    return raw

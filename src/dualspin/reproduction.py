@@ -67,6 +67,10 @@ def collect_claims(datasets: Iterable[xr.Dataset]) -> pd.DataFrame:
             "passed": ds["claim_pass"].values.astype(float),
             "study_note": [str(n) for n in ds["claim_note"].values],
             "source": source_of(ds),
+            "compare": ([str(c) for c in ds["claim_compare"].values]
+                        if "claim_compare" in ds.variables else ""),
+            "compare_tolerance": (ds["claim_tolerance"].values.astype(float)
+                                  if "claim_tolerance" in ds.variables else np.nan),
         }))
     if not frames:
         return pd.DataFrame(columns=["reproduced", "unit", "passed", "study_note", "source"],
@@ -131,9 +135,35 @@ def _verdict(paper: float, reproduced: float, passed: float, tol: float, kind: s
     return "reproduced" if diff <= limit * (1 + 1e-12) else "deviates"
 
 
+def _compared(claims: pd.DataFrame) -> pd.DataFrame:
+    """Consistency claims that name another claim (``compare``) and a tolerance, decided
+    here: they hold when their value is within the tolerance of the other's; a missing
+    other claim leaves them pending (NaN)."""
+    if "compare" not in claims.columns:
+        return claims
+    claims = claims.copy()
+    for cid in claims.index[claims["compare"].astype(str) != ""]:
+        other, tol = str(claims.loc[cid, "compare"]), float(claims.loc[cid, "compare_tolerance"])
+        value = float(claims.loc[cid, "reproduced"])
+        if other not in claims.index:
+            claims.loc[cid, "passed"] = np.nan
+            claims.loc[cid, "study_note"] += f"; {other} not computed in this run"
+            continue
+        ref = float(claims.loc[other, "reproduced"])
+        held = bool(np.isfinite(value) and np.isfinite(ref) and abs(value - ref) <= tol)
+        claims.loc[cid, "passed"] = float(held)
+        claims.loc[cid, "study_note"] += (f"; against {other} = {ref:.6g}: difference "
+                                          f"{value - ref:.3g}, tolerance {tol:g}")
+    return claims
+
+
 def reproduction_table(claims: pd.DataFrame, paper: pd.DataFrame | None = None) -> pd.DataFrame:
-    """Join computed claims with the paper's (every paper claim gets a row)."""
+    """Join computed claims with the paper's (every paper claim gets a row).
+
+    A consistency claim that names another claim (``compare``, with ``compare_tolerance``)
+    is decided against that claim's reproduced value (:func:`_compared`)."""
     paper = paper_claims() if paper is None else paper
+    claims = _compared(claims)
     shared = [c for c in claims.index if c in paper.index]
 
     def origin(c):

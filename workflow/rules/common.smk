@@ -30,9 +30,11 @@ def run_config():
 
     ``config/config.yaml``, or in its place the files given with ``--configfile``, merged
     in the order given (a later file's value wins; mappings merge key by key, lists are
-    replaced). Each file is read and validated by ``dualspin.config.load_config`` (so a
-    key given twice, an unknown key or a bad value is refused, naming the file's key),
-    ``--config key=value`` goes on top, and the merge is validated again.
+    replaced). Each complete file is read and validated by ``dualspin.config.load_config``
+    (so a key given twice, an unknown key or a bad value is refused, naming the file's
+    key); a file without every required block is an overlay (``config/full.yaml``), read
+    strictly and checked in the merge; ``--config key=value`` goes on top, and the merge
+    is validated again.
     """
     files = [str(path) for path in workflow.overwrite_configfiles] or [
         DEFAULT_CONFIGFILE
@@ -45,7 +47,7 @@ def run_config():
                 raise dualspin_config.ConfigError(
                     f"configuration file {path!r}: not found (from {os.getcwd()})"
                 )
-            update_config(merged, dualspin_config.load_config(path, SCHEMA))
+            update_config(merged, dualspin_config.load_config_or_overlay(path, SCHEMA))
         if len(files) == 1 and not settings:
             return merged  # one file, validated as it was read: nothing was merged
         update_config(merged, settings)

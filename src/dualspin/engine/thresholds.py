@@ -136,8 +136,10 @@ def _broadcast(name: str, value, k: int) -> np.ndarray:
 class _Runs:
     """Integrates probes of the K problems and logs every run."""
 
-    def __init__(self, system, params, x0, index, parameter, t_end, rtol, atol, max_steps):
+    def __init__(self, system, params, x0, index, parameter, t_end, rtol, atol, max_steps,
+                 direction=None):
         self.args = (system, params, x0, index, t_end, rtol, atol, max_steps)
+        self.direction = direction
         self.parameter = parameter
         self.log: list[tuple[np.ndarray, ...]] = []
 
@@ -145,7 +147,10 @@ class _Runs:
         """(status, stop time [NaN at t_end], failure reason) of each run."""
         system, params, x0, index, t_end, rtol, atol, max_steps = self.args
         p = params[rows].copy()
-        p[:, index] = vals
+        if self.direction is None:
+            p[:, index] = vals
+        else:
+            p += vals[:, None] * self.direction[rows]
         sol = integrate_batch(system, p, x0[rows], t_end, rtol=rtol, atol=atol,
                               max_steps=max_steps)
         t_stop = np.where(sol.status != REACHED_END, sol.final_time, np.nan)
@@ -175,7 +180,7 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
                     t_end: float, *, tolerance, points: int | None = None,
                     rtol: float = 1e-10,
                     atol: float = 1e-12, max_rounds: int = 200,
-                    max_steps: int = DEFAULT_MAX_STEPS,
+                    max_steps: int = DEFAULT_MAX_STEPS, direction=None,
                     progress: Callable[[str], None] | None = None) -> ThresholdBracket:
     """Bracket, for each of K problems, the value of ``parameter`` where divergence begins.
 
@@ -188,11 +193,17 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
     a problem whose search needs a failed run is NaN with the reason (module notes).
     ``points`` interior values per open bracket and round; by default as many runs per
     round as the integrator has threads, at least one per problem (module notes).
+
+    With ``direction`` (K, m) or (m,) the search runs along a ray of parameter space
+    instead of one parameter: the run at value μ has the parameter vector
+    ``params + μ·direction`` (a wind of speed μ from the direction of the unit vector in
+    its two components, say), and ``parameter`` only names μ in the reasons.
     """
-    index = system.parameter_index(parameter)
+    index = system.parameter_index(parameter) if direction is None else -1
     params = np.atleast_2d(np.asarray(params, dtype=float))
     x0 = np.atleast_2d(np.asarray(x0, dtype=float))
-    k = max(params.shape[0], x0.shape[0], np.size(lower), np.size(upper))
+    k = max(params.shape[0], x0.shape[0], np.size(lower), np.size(upper),
+            np.atleast_2d(direction).shape[0] if direction is not None else 1)
     params = np.broadcast_to(params, (k, params.shape[1])).copy()
     x0 = np.broadcast_to(x0, (k, x0.shape[1])).copy()
     lo, hi = _broadcast("lower", lower, k), _broadcast("upper", upper, k)
@@ -207,7 +218,12 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
     if points < 1:
         raise ValueError(f"points = {points!r}: must be an integer >= 1")
 
-    run = _Runs(system, params, x0, index, parameter, t_end, rtol, atol, max_steps)
+    if direction is not None:
+        direction = np.broadcast_to(np.asarray(direction, dtype=float), params.shape).copy()
+        if not np.all(np.isfinite(direction)) or not np.any(direction, axis=1).all():
+            raise ValueError("direction must be finite and non-zero for every problem, got "
+                             f"{direction.tolist()}")
+    run = _Runs(system, params, x0, index, parameter, t_end, rtol, atol, max_steps, direction)
     rows = np.arange(k)
     s_ends, t_ends, r_ends = run(np.concatenate([rows, rows]), np.concatenate([lo, hi]))
     s_lo, s_hi = s_ends[:k], s_ends[k:]
@@ -280,7 +296,7 @@ def converged_critical_values(system: CompiledSystem, params, parameter: str, lo
                               *, end_time: float, max_end_time: float, convergence: float,
                               tolerance, factor: float = 2.0, points: int | None = None,
                               rtol: float = 1e-10, atol: float = 1e-12,
-                              max_steps: int = DEFAULT_MAX_STEPS,
+                              max_steps: int = DEFAULT_MAX_STEPS, direction=None,
                               progress: Callable[[str], None] | None = None) -> ThresholdLadder:
     """:func:`critical_values` at ``end_time``, ``factor·end_time``, … until converged.
 
@@ -289,7 +305,8 @@ def converged_critical_values(system: CompiledSystem, params, parameter: str, lo
     have, or when the next end time would exceed ``max_end_time``.
     ``end_time_used[k]`` is the first end time at which problem k had converged (NaN if
     it never did).  A rung on which problem k is NaN (no change in the bracket, or a
-    solver failure) neither converges it nor narrows its next bracket.
+    solver failure) neither converges it nor narrows its next bracket.  ``direction``
+    as for :func:`critical_values`.
     """
     if not (0 < end_time <= max_end_time):
         raise ValueError(f"end_time = {end_time!r}: must be in (0, max_end_time = {max_end_time}]")
@@ -304,7 +321,7 @@ def converged_critical_values(system: CompiledSystem, params, parameter: str, lo
     while True:
         rung = critical_values(system, params, parameter, lo, hi, x0, t, tolerance=tol,
                                points=points, rtol=rtol, atol=atol, max_steps=max_steps,
-                               progress=progress)
+                               direction=direction, progress=progress)
         if converged is None:
             converged = np.zeros(rung.critical.shape, bool)
             used = np.full(rung.critical.shape, np.nan)

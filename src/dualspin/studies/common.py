@@ -235,17 +235,23 @@ class ClaimSet:
     units: list[str] = field(default_factory=list)
     passes: list[float] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    compares: list[str] = field(default_factory=list)
+    tolerances: list[float] = field(default_factory=list)
 
     def add(self, claim: str, value: float, unit: str, *, passed: bool | None = None,
-            note: str = "") -> None:
+            note: str = "", compare: str = "", tolerance: float = math.nan) -> None:
         """Record claim ``claim``: its value in ``unit`` (a UDUNITS string, e.g.
         ``degree``, ``rad s-1``, ``1``), whether its check holds (None: numeric only),
-        and how it was evaluated."""
+        and how it was evaluated.  With ``compare`` (another claim's id, computed by
+        another study) the claim is a consistency check that the reproduction table
+        decides: its value within ``tolerance`` [its unit] of the other claim's."""
         self.ids.append(claim)
         self.values.append(float(value))
         self.units.append(unit)
         self.passes.append(np.nan if passed is None else float(bool(passed)))
         self.notes.append(note)
+        self.compares.append(compare)
+        self.tolerances.append(float(tolerance))
 
     def to_dataset(self) -> xr.Dataset:
         coords = {"claim": ("claim", np.array(self.ids, dtype=object),
@@ -263,9 +269,23 @@ class ClaimSet:
                                              "NaN numeric only)", "units": "1"}),
                 "claim_note": ("claim", np.array(self.notes, dtype=object),
                                {"long_name": "how the claim was evaluated", "units": "1"}),
+                **self._comparisons(),
             },
             coords=coords,
         )
+
+    def _comparisons(self) -> dict:
+        """``claim_compare`` and ``claim_tolerance``, where a claim is compared with another."""
+        if not any(self.compares):
+            return {}
+        return {
+            "claim_compare": ("claim", np.array(self.compares, dtype=object),
+                              {"long_name": "claim the value is checked against (empty: "
+                                            "none)", "units": "1"}),
+            "claim_tolerance": ("claim", np.array(self.tolerances),
+                                per_element_units("largest difference from the claim "
+                                                  "compared with", "claim_unit")),
+        }
 
 
 # -- values the model cannot give, as results -----------------------------------------------

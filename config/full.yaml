@@ -1,0 +1,13 @@
+# Full resolution of the studies beyond the paper, an overlay on config/config.yaml:
+#
+#   snakemake -j2 --configfile config/config.yaml config/full.yaml
+#
+# Only the keys below change; every other value is that of config/config.yaml.
+studies:
+  wind_direction:
+    cases:
+      fp2_mz2_30: {directions: {start: 0.0, stop: 360.0, step: 5.0, unit: deg}}
+      fp2_mzz2_m25: {directions: {start: 0.0, stop: 360.0, step: 5.0, unit: deg}}
+  stability_factors:
+    cases:
+      fp1_density: {sweep: {parameter: density, start: 1.2, stop: 0.1, step: 0.002, unit: kg m-3}}
