@@ -263,6 +263,46 @@ studies:
                      claims: {wy: consistency.polar.wy.mzz2_m25, wz: consistency.polar.wz.mzz2_m25},
                      against: {wy: thr.wy.mzz2_m25, wz: thr.wz.mzz2_m25}}
 
+  # Beyond the paper: stability boundaries in two parameters, each point a bracket; the
+  # paper's paired thresholds checked to lie on one boundary (consistency rows).
+  boundary:
+    end_time: {value: 7.0, unit: s}
+    max_end_time: {value: 896.0, unit: s}
+    convergence: 0.002
+    cases:
+      mz2_vs_wy: {feature_point: FP2, figure: boundaries, panel: a,
+                  vary: {parameter: wy2, start: 0.0, stop: 60.0, step: 10.0, unit: m s-1},
+                  search: {parameter: cm_alpha3, lower: 0.0, upper: 60.0, tolerance: 0.005, unit: rad-3},
+                  claims: {at: {value: 60.0, claim: consistency.boundary.mz2.wy60, against: thr.mz2.wy60},
+                           crossing: {level: 30.0, claim: consistency.boundary.wy.mz2_30,
+                                      against: thr.wy.mz2_30, tolerance: 0.01}}}
+      mz2_vs_wz: {feature_point: FP2, figure: boundaries, panel: a,
+                  vary: {parameter: wz2, start: 0.0, stop: 60.0, step: 10.0, unit: m s-1},
+                  search: {parameter: cm_alpha3, lower: 0.0, upper: 60.0, tolerance: 0.005, unit: rad-3},
+                  claims: {at: {value: 60.0, claim: consistency.boundary.mz2.wz60, against: thr.mz2.wz60},
+                           crossing: {level: 30.0, claim: consistency.boundary.wz.mz2_30,
+                                      against: thr.wz.mz2_30, tolerance: 0.01}}}
+      mzz2_vs_wy: {feature_point: FP2, figure: boundaries, panel: b,
+                   vary: {parameter: wy2, start: 0.0, stop: 60.0, step: 10.0, unit: m s-1},
+                   search: {parameter: cm_q3, lower: -60.0, upper: 0.0, tolerance: 0.005, unit: rad-2},
+                   claims: {at: {value: 60.0, claim: consistency.boundary.mzz2.wy60, against: thr.mzz2.wy60},
+                            crossing: {level: -25.0, claim: consistency.boundary.wy.mzz2_m25,
+                                       against: thr.wy.mzz2_m25, tolerance: 0.01}}}
+      mzz2_vs_wz: {feature_point: FP2, figure: boundaries, panel: b,
+                   vary: {parameter: wz2, start: 0.0, stop: 60.0, step: 10.0, unit: m s-1},
+                   search: {parameter: cm_q3, lower: -60.0, upper: 0.0, tolerance: 0.005, unit: rad-2},
+                   claims: {at: {value: 60.0, claim: consistency.boundary.mzz2.wz60, against: thr.mzz2.wz60},
+                            crossing: {level: -25.0, claim: consistency.boundary.wz.mzz2_m25,
+                                       against: thr.wz.mzz2_m25, tolerance: 0.01}}}
+      plane_wy60: {feature_point: FP2, figure: boundaries, panel: c, fixed: {wy2: {value: 60.0, unit: m s-1}},
+                   vary: {parameter: cm_alpha3, start: 0.0, stop: 30.0, step: 5.0, unit: rad-3},
+                   search: {parameter: cm_q3, lower: -60.0, upper: 0.0, tolerance: 0.005, unit: rad-2},
+                   claims: {at: {value: 0.0, claim: consistency.plane.wy60.mz2_0, against: thr.mzz2.wy60}}}
+      plane_wz60: {feature_point: FP2, figure: boundaries, panel: c, fixed: {wz2: {value: 60.0, unit: m s-1}},
+                   vary: {parameter: cm_alpha3, start: 0.0, stop: 30.0, step: 5.0, unit: rad-3},
+                   search: {parameter: cm_q3, lower: -60.0, upper: 0.0, tolerance: 0.005, unit: rad-2},
+                   claims: {at: {value: 0.0, claim: consistency.plane.wz60.mz2_0, against: thr.mzz2.wz60}}}
+
   # Beyond the paper: McCoy's classical stability factors Sg = P^2/(4M) and Sd = 2T/H of the
   # undisturbed flight (no wind) at every feature point and along the density, and the
   # stability boundary 1/Sg = Sd(2 - Sd) against the Hopf point (docs/linear_theory.md).

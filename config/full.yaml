@@ -11,3 +11,11 @@ studies:
   stability_factors:
     cases:
       fp1_density: {sweep: {parameter: density, start: 1.2, stop: 0.1, step: 0.002, unit: kg m-3}}
+  boundary:
+    cases:
+      mz2_vs_wy: {vary: {parameter: wy2, start: 0.0, stop: 60.0, step: 2.0, unit: m s-1}}
+      mz2_vs_wz: {vary: {parameter: wz2, start: 0.0, stop: 60.0, step: 2.0, unit: m s-1}}
+      mzz2_vs_wy: {vary: {parameter: wy2, start: 0.0, stop: 60.0, step: 2.0, unit: m s-1}}
+      mzz2_vs_wz: {vary: {parameter: wz2, start: 0.0, stop: 60.0, step: 2.0, unit: m s-1}}
+      plane_wy60: {vary: {parameter: cm_alpha3, start: 0.0, stop: 30.0, step: 1.0, unit: rad-3}}
+      plane_wz60: {vary: {parameter: cm_alpha3, start: 0.0, stop: 30.0, step: 1.0, unit: rad-3}}

@@ -211,7 +211,8 @@ def _duplicate_claims(studies: dict) -> list[str]:
     errors = []
     for study, block in studies.items():
         for case, spec in block.get("cases", {}).items():
-            ids = list(spec.get("claims", {}).values()) + [v["claim"] for v in spec.get("variants", [])]
+            ids = [v["claim"] if isinstance(v, dict) else v for v in spec.get("claims", {}).values()]
+            ids += [v["claim"] for v in spec.get("variants", [])]
             ids += [spec["order_claim"]] if "order_claim" in spec else []
             for cid in ids:
                 where = f"studies.{study}.cases.{case}"
