@@ -102,3 +102,15 @@ def test_unknown_method_is_refused_with_the_allowed_names(tmp_path):
     done = _run_hidden_peers(tmp_path, "--only", "engine,rk45")
     assert done.returncode == 2
     assert "'rk45'" in done.stderr and "engine-2t" in done.stderr and "scipy-numba" in done.stderr
+
+
+def test_the_atlas_benchmark_runs_and_its_loop_agrees_with_the_engine():
+    """bench_atlas.py on a 3 x 3 grid: nothing timed here, only that it runs, that its
+    hand-written bisection over solve_ivp finds the engine's brackets, and its table."""
+    out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "bench_atlas.py"),
+                          "--side", "3", "--repeats", "1", "--sample", "2"],
+                         capture_output=True, text=True, timeout=600, cwd=ROOT)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert "9 problems" in out.stdout and "| engine (2 numba threads) |" in out.stdout
+    diff = float(re.search(r"critical values on the sample: (\S+) rad-3", out.stdout)[1])
+    assert diff <= 0.005
