@@ -303,6 +303,28 @@ studies:
                    search: {parameter: cm_q3, lower: -60.0, upper: 0.0, tolerance: 0.005, unit: rad-2},
                    claims: {at: {value: 0.0, claim: consistency.plane.wz60.mz2_0, against: thr.mzz2.wz60}}}
 
+  # Beyond the paper: how large a disturbance the rocket survives. From the equilibrium
+  # displaced in angle by A (rates unchanged) at `phases` phases, the smallest A from which
+  # the total angle of attack passes `escape` (divergence, or the large coning cycle).
+  disturbance:
+    duration: {value: 120.0, unit: s}
+    escape: {value: 30.0, unit: deg}
+    cases:
+      # Across the Hopf point (0.289) and the fold of cycles (0.297), along the mode the
+      # cycles grow from; runs of 600 s, since its damping vanishes at the Hopf point.
+      fp1_density: {feature_point: FP1, figure: disturbance, panel: a, rates: mode,
+                    duration: {value: 600.0, unit: s}, escape: {value: 40.0, unit: deg},
+                    vary: {parameter: density, start: 0.28, stop: 0.298, step: 0.003, unit: kg m-3},
+                    phases: 4, amplitude: {upper: 38.0, tolerance: 0.02, unit: deg}}
+      fp2_wy_mz2_30: {feature_point: FP2, figure: disturbance, panel: b, rates: rest,
+                      fixed: {cm_alpha3: {value: 30.0, unit: rad-3}},
+                      vary: {parameter: wy2, start: 0.0, stop: 50.0, step: 10.0, unit: m s-1},
+                      phases: 4, amplitude: {upper: 25.0, tolerance: 0.02, unit: deg}}
+      fp2_wy_mzz2_m25: {feature_point: FP2, figure: disturbance, panel: b, rates: rest,
+                        fixed: {cm_q3: {value: -25.0, unit: rad-2}}, duration: {value: 448.0, unit: s},
+                        vary: {parameter: wy2, start: 0.0, stop: 50.0, step: 10.0, unit: m s-1},
+                        phases: 4, amplitude: {upper: 25.0, tolerance: 0.02, unit: deg}}
+
   # Beyond the paper: McCoy's classical stability factors Sg = P^2/(4M) and Sd = 2T/H of the
   # undisturbed flight (no wind) at every feature point and along the density, and the
   # stability boundary 1/Sg = Sd(2 - Sd) against the Hopf point (docs/linear_theory.md).

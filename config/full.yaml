@@ -19,3 +19,9 @@ studies:
       mzz2_vs_wz: {vary: {parameter: wz2, start: 0.0, stop: 60.0, step: 2.0, unit: m s-1}}
       plane_wy60: {vary: {parameter: cm_alpha3, start: 0.0, stop: 30.0, step: 1.0, unit: rad-3}}
       plane_wz60: {vary: {parameter: cm_alpha3, start: 0.0, stop: 30.0, step: 1.0, unit: rad-3}}
+  disturbance:
+    cases:
+      fp1_density: {phases: 16,
+                    vary: {parameter: density, start: 0.28, stop: 0.298, step: 0.001, unit: kg m-3}}
+      fp2_wy_mz2_30: {phases: 16, vary: {parameter: wy2, start: 0.0, stop: 50.0, step: 2.0, unit: m s-1}}
+      fp2_wy_mzz2_m25: {phases: 16, vary: {parameter: wy2, start: 0.0, stop: 50.0, step: 2.0, unit: m s-1}}

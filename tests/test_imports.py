@@ -63,7 +63,7 @@ def test_one_study_imports_its_own_module_only():
     names, function, studies, matplotlib = out["result"]
     assert names == ["phase_trajectories", "equilibrium_branch", "eigenvalues", "calibration",
                      "projection_sequence", "threshold", "hopf", "critical_trajectory",
-                     "stability_factors", "wind_direction", "boundary"]
+                     "stability_factors", "wind_direction", "boundary", "disturbance"]
     assert function == "equilibrium_eigenvalues"
     # the catalog reads the other studies' declarations from their source, not by import
     assert studies == ["dualspin.studies.catalog", "dualspin.studies.common",
@@ -77,7 +77,7 @@ def test_where_a_study_or_figure_lives_is_known_without_importing_it():
                  "result = [FIGURES.module('fig6'), STUDY_FUNCTIONS.module('hopf'), list(FIGURES)]")
     fig6, hopf, figures = out["result"]
     assert (fig6, hopf) == ("dualspin.figures.sequences", "dualspin.studies.hopf")
-    assert figures[:3] == ["fig3", "fig4", "table3"] and len(figures) == 15
+    assert figures[:3] == ["fig3", "fig4", "table3"] and len(figures) == 16
     assert out["heavy"] == []
 
 

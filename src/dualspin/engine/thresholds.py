@@ -137,21 +137,24 @@ class _Runs:
     """Integrates probes of the K problems and logs every run."""
 
     def __init__(self, system, params, x0, index, parameter, t_end, rtol, atol, max_steps,
-                 direction=None):
+                 direction=None, state_direction=None):
         self.args = (system, params, x0, index, t_end, rtol, atol, max_steps)
         self.direction = direction
+        self.state_direction = state_direction
         self.parameter = parameter
         self.log: list[tuple[np.ndarray, ...]] = []
 
     def __call__(self, rows: np.ndarray, vals: np.ndarray):
         """(status, stop time [NaN at t_end], failure reason) of each run."""
         system, params, x0, index, t_end, rtol, atol, max_steps = self.args
-        p = params[rows].copy()
-        if self.direction is None:
+        p, x = params[rows].copy(), x0[rows]
+        if self.state_direction is not None:
+            x = x + vals[:, None] * self.state_direction[rows]
+        elif self.direction is None:
             p[:, index] = vals
         else:
             p += vals[:, None] * self.direction[rows]
-        sol = integrate_batch(system, p, x0[rows], t_end, rtol=rtol, atol=atol,
+        sol = integrate_batch(system, p, np.ascontiguousarray(x), t_end, rtol=rtol, atol=atol,
                               max_steps=max_steps)
         t_stop = np.where(sol.status != REACHED_END, sol.final_time, np.nan)
         causes = failure_causes(sol, max_steps)
@@ -181,6 +184,7 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
                     rtol: float = 1e-10,
                     atol: float = 1e-12, max_rounds: int = 200,
                     max_steps: int = DEFAULT_MAX_STEPS, direction=None,
+                    state_direction=None,
                     progress: Callable[[str], None] | None = None) -> ThresholdBracket:
     """Bracket, for each of K problems, the value of ``parameter`` where divergence begins.
 
@@ -197,13 +201,18 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
     With ``direction`` (K, m) or (m,) the search runs along a ray of parameter space
     instead of one parameter: the run at value μ has the parameter vector
     ``params + μ·direction`` (a wind of speed μ from the direction of the unit vector in
-    its two components, say), and ``parameter`` only names μ in the reasons.
+    its two components, say), and ``parameter`` only names μ in the reasons.  With
+    ``state_direction`` (K, n) or (n,) it runs along a ray of *initial states* instead,
+    the parameters held: the run at μ starts from ``x0 + μ·state_direction`` (the size
+    of a disturbance of the equilibrium ``x0``).
     """
-    index = system.parameter_index(parameter) if direction is None else -1
+    ray = direction is not None or state_direction is not None
+    index = -1 if ray else system.parameter_index(parameter)
     params = np.atleast_2d(np.asarray(params, dtype=float))
     x0 = np.atleast_2d(np.asarray(x0, dtype=float))
     k = max(params.shape[0], x0.shape[0], np.size(lower), np.size(upper),
-            np.atleast_2d(direction).shape[0] if direction is not None else 1)
+            np.atleast_2d(direction).shape[0] if direction is not None else 1,
+            np.atleast_2d(state_direction).shape[0] if state_direction is not None else 1)
     params = np.broadcast_to(params, (k, params.shape[1])).copy()
     x0 = np.broadcast_to(x0, (k, x0.shape[1])).copy()
     lo, hi = _broadcast("lower", lower, k), _broadcast("upper", upper, k)
@@ -223,7 +232,13 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
         if not np.all(np.isfinite(direction)) or not np.any(direction, axis=1).all():
             raise ValueError("direction must be finite and non-zero for every problem, got "
                              f"{direction.tolist()}")
-    run = _Runs(system, params, x0, index, parameter, t_end, rtol, atol, max_steps, direction)
+    if state_direction is not None:
+        state_direction = np.broadcast_to(np.asarray(state_direction, dtype=float),
+                                          x0.shape).copy()
+        if not np.all(np.isfinite(state_direction)) or not np.any(state_direction, axis=1).all():
+            raise ValueError("state_direction must be finite and non-zero for every problem")
+    run = _Runs(system, params, x0, index, parameter, t_end, rtol, atol, max_steps, direction,
+                state_direction)
     rows = np.arange(k)
     s_ends, t_ends, r_ends = run(np.concatenate([rows, rows]), np.concatenate([lo, hi]))
     s_lo, s_hi = s_ends[:k], s_ends[k:]
