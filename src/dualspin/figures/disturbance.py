@@ -40,7 +40,15 @@ FIGURE_DECLARATIONS = {
                   "the run, over the phase of the disturbance, (a) across the Hopf point in "
                   "air density beside the amplitudes of the periodic orbits of the Hopf "
                   "analysis, (b) against the wind speed at m_z2 = 30 and m_zz2 = −25. Each "
-                  "value is a bracket from batched bisection along a ray of initial states."),
+                  "value is a bracket from batched bisection along a ray of initial states. "
+                  "Between the Hopf point and the fold of cycles the unstable cycle is the "
+                  "edge of the equilibrium's basin: a disturbance along the critical mode "
+                  "escapes from just above the cycle's amplitude, so the margin shrinks to zero "
+                  "at the Hopf point, where the cycle is born, and grows to the fold, beyond "
+                  "which no cycle bounds it. Near the Hopf point the critical mode's damping "
+                  "vanishes and a run of finite length cannot see the escape: there the curve "
+                  "lies above the cycle, and below the Hopf point (an unstable equilibrium) it "
+                  "measures how far a disturbance grows within the run."),
         "paper": "The paper starts every run from one initial state.",
         "claims": r"(?!)",
         "caption": ("The critical disturbance amplitude (not a figure of the paper): (a) "
