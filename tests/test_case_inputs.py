@@ -131,7 +131,7 @@ def test_a_slice_builds_the_same_inputs_as_the_configuration_and_is_a_copy(confi
 
 
 @pytest.mark.parametrize("study, case, message", [
-    ("nope", "x", r"^study 'nope': not in the configuration \(have \['calibration', "),
+    ("nope", "x", r"^study 'nope': not in the configuration \(have \['boundary', 'calibration', "),
     ("eigenvalues", "nope", r"^case 'nope' of study 'eigenvalues': not in the configuration "
                             r"\(have \['fp1_calm', "),
 ])
