@@ -113,7 +113,7 @@ def _write_config_with(tmp_path, old: str, new: str):
     assert text.count(old) == 1
     path = tmp_path / "config.yaml"
     path.write_text(text.replace(old, new))
-    return path, text.splitlines().index(next(line for line in text.splitlines() if old in line)) + 1
+    return path, text[:text.index(old)].count("\n") + 1
 
 
 def test_duplicate_top_level_key_is_refused_with_both_lines(tmp_path, schema_path):
@@ -127,8 +127,9 @@ def test_duplicate_top_level_key_is_refused_with_both_lines(tmp_path, schema_pat
 
 
 def test_duplicate_nested_key_is_refused_with_its_path(tmp_path, schema_path):
-    old = "    max_end_time: {value: 896.0, unit: s}"
+    old = "  threshold:\n    end_time: {value: 7.0, unit: s}\n    max_end_time: {value: 896.0, unit: s}"
     path, line = _write_config_with(tmp_path, old, old + "\n    max_end_time: {value: 14.0, unit: s}")
+    line += 2                         # the first line of `old` is two above max_end_time
     with pytest.raises(cfg.ConfigError) as info:
         cfg.load_config(path, schema_path)
     assert (f"key 'studies.threshold.max_end_time' appears twice (lines {line} and {line + 1})"
