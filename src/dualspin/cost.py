@@ -382,9 +382,65 @@ def _critical(config, block, case, spec) -> CaseCost:
                     f"{search:g} bisection runs + 2 sampled runs of {t_end:g} s")
 
 
+def _searches(problems: float, lower: float, upper: float, tolerance: float,
+              times: list[float]) -> tuple[float, float]:
+    """(trajectories, simulated seconds) of ``problems`` bisections, each at every end
+    time of ``times`` (a bound: a converged problem stops earlier)."""
+    rounds = _bisection_rounds(lower, upper, tolerance, BISECTION_POINTS)
+    per = problems * (2.0 + BISECTION_POINTS * rounds)
+    return per * len(times), per * math.fsum(times)
+
+
+def _grid(start: float, stop: float, step: float) -> float:
+    return float(grid_count(start, stop, step))
+
+
+def _stability_factors(config, block, case, spec) -> CaseCost:
+    sw = spec["sweep"]
+    points = _grid(sw["start"], sw["stop"], sw["step"])
+    newton = 2.0 * points + HOPF_REFINE_POINTS + 60.0      # the sweep, Hopf's, Brent's
+    return CaseCost("stability_factors", case, 0.0, 0.0, 0.0, newton, 0.0,
+                    points * BRANCH_POINT_BYTES, f"{points:g} equilibria and their Jacobians")
+
+
+def _ladder_of(block) -> list[float]:
+    return _ladder(block["end_time"]["value"], block["max_end_time"]["value"], LADDER_FACTOR)
+
+
+def _wind_direction(config, block, case, spec) -> CaseCost:
+    d, sp = spec["directions"], spec["speed"]
+    k = max(1.0, math.floor((d["stop"] - d["start"]) / d["step"]))
+    times = _ladder_of(block)
+    n1, s1 = _searches(k, sp["lower"], sp["upper"], sp["tolerance"], times)
+    n2, s2 = _searches(k * 2.0 ** _N, sp["lower"], sp["upper"], sp["tolerance"], times[-1:])
+    return CaseCost("wind_direction", case, n1 + n2, s1 + s2, 0.0, 0.0, 0.0,
+                    _batch_bytes(k * 2.0 ** _N),
+                    f"{k:g} directions x {len(times)} end times, then x {2 ** _N} sign patterns")
+
+
+def _boundary(config, block, case, spec) -> CaseCost:
+    v, se = spec["vary"], spec["search"]
+    k = _grid(v["start"], v["stop"], v["step"])
+    times = _ladder_of(block)
+    n, sec = _searches(k + 1.0, se["lower"], se["upper"], se["tolerance"], times)
+    return CaseCost("boundary", case, n, sec, 0.0, 0.0, 0.0, _batch_bytes(k),
+                    f"{k:g} grid values (and a crossing) x {len(times)} end times")
+
+
+def _disturbance(config, block, case, spec) -> CaseCost:
+    v, a = spec["vary"], spec["amplitude"]
+    k = _grid(v["start"], v["stop"], v["step"]) * spec["phases"]
+    t_end = setting(block, spec, "duration")
+    n, sec = _searches(k, 0.0, a["upper"], a["tolerance"], [t_end])
+    return CaseCost("disturbance", case, n, sec, 0.0, k, 0.0, _batch_bytes(k),
+                    f"{k:g} amplitude searches of {t_end:g}-s runs")
+
+
 _STUDIES = {"phase_trajectories": _phase, "equilibrium_branch": _equilibrium,
             "projection_sequence": _sequence, "threshold": _threshold, "hopf": _hopf,
-            "critical_trajectory": _critical}
+            "critical_trajectory": _critical, "stability_factors": _stability_factors,
+            "wind_direction": _wind_direction, "boundary": _boundary,
+            "disturbance": _disturbance}
 
 
 def estimate(config: dict) -> ConfigCost:
