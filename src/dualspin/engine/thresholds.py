@@ -125,6 +125,20 @@ class ThresholdLadder:
     def final(self) -> ThresholdBracket:
         return self.rungs[-1]
 
+    def converged_values(self) -> tuple[np.ndarray, ...]:
+        """Per problem, the rung at which it converged (the last where it never did):
+        its (critical, lower, upper, end time, reason), each a (K,) array."""
+        t_rungs = np.array([r.t_end for r in self.rungs])
+        used = np.where(self.converged, self.end_time_used, t_rungs[-1])
+        pick = [int(np.flatnonzero(np.isclose(t_rungs, t))[0]) for t in used]
+
+        def take(name: str, dtype=float) -> np.ndarray:
+            return np.array([getattr(self.rungs[r], name)[k] for k, r in enumerate(pick)],
+                            dtype=dtype)
+
+        return (take("critical"), take("lower"), take("upper"), used,
+                take("reason", object))
+
 
 def _broadcast(name: str, value, k: int) -> np.ndarray:
     arr = np.broadcast_to(np.asarray(value, dtype=float), (k,)).copy()

@@ -62,14 +62,7 @@ STUDY_DECLARATION = {
                 "figure": {"$ref": "#/$defs/figure_names"},
                 "panel": {"type": "string"},
                 "fixed": {"$ref": "#/$defs/overrides"},
-                "vary": {
-                    "type": "object", "additionalProperties": False,
-                    "required": ["parameter", "start", "stop", "step", "unit"],
-                    "properties": {"parameter": {"$ref": "#/$defs/model_field"},
-                                   "start": {"type": "number"}, "stop": {"type": "number"},
-                                   "step": {"type": "number", "exclusiveMinimum": 0},
-                                   "unit": {"type": "string"}},
-                },
+                "vary": {"$ref": "#/$defs/parameter_grid"},
                 "search": {"$ref": "#/$defs/threshold_sweep"},
                 "claims": {
                     "type": "object", "additionalProperties": False,
@@ -101,14 +94,7 @@ def _ladder(system, params, name, lower, upper, x0, settings, tolerance, max_ste
         system, params, name, lower, upper, x0, end_time=settings["end_time"]["value"],
         max_end_time=settings["max_end_time"]["value"], convergence=settings["convergence"],
         tolerance=tolerance, max_steps=max_steps, progress=progress)
-    t_rungs = np.array([r.t_end for r in ladder.rungs])
-    used = np.where(ladder.converged, ladder.end_time_used, t_rungs[-1])
-    pick = [int(np.flatnonzero(np.isclose(t_rungs, t))[0]) for t in used]
-    rows = range(len(pick))
-    return (np.array([ladder.rungs[r].critical[i] for i, r in zip(rows, pick)]),
-            np.array([ladder.rungs[r].lower[i] for i, r in zip(rows, pick)]),
-            np.array([ladder.rungs[r].upper[i] for i, r in zip(rows, pick)]), used,
-            np.array([ladder.rungs[r].reason[i] for i, r in zip(rows, pick)], dtype=object))
+    return ladder.converged_values()
 
 
 def boundary_study(slice_: dict, progress=None) -> xr.Dataset:

@@ -123,14 +123,7 @@ def wind_direction_study(slice_: dict, progress=None) -> xr.Dataset:
         convergence=settings["convergence"], tolerance=sp["tolerance"], max_steps=max_steps,
         direction=direction, progress=log)
     # Each direction keeps the rung at which it converged (else the last).
-    t_rungs = np.array([r.t_end for r in ladder.rungs])
-    used = np.where(ladder.converged, ladder.end_time_used, t_rungs[-1])
-    pick = np.array([int(np.flatnonzero(np.isclose(t_rungs, t))[0]) for t in used])
-    k = np.arange(phi.size)
-    crit = np.array([ladder.rungs[r].critical[i] for i, r in zip(k, pick)])
-    lower = np.array([ladder.rungs[r].lower[i] for i, r in zip(k, pick)])
-    upper = np.array([ladder.rungs[r].upper[i] for i, r in zip(k, pick)])
-    reason = np.array([ladder.rungs[r].reason[i] for i, r in zip(k, pick)], dtype=object)
+    crit, lower, upper, used, reason = ladder.converged_values()
     if progress:
         progress(f"{phi.size} directions: critical wind {np.nanmin(crit):.4g} to "
                  f"{np.nanmax(crit):.4g} m/s at end times {sorted(set(used.tolist()))} s")
