@@ -120,6 +120,16 @@ $defs:
       step: {type: number, exclusiveMinimum: 0}
       refine: {type: number, exclusiveMinimum: 0}
       unit: {type: string}
+  parameter_grid:   # a rocket field on a grid: start, start + step, ... towards stop
+    type: object
+    additionalProperties: false
+    required: [parameter, start, stop, step, unit]
+    properties:
+      parameter: {$ref: "#/$defs/model_field"}
+      start: {type: number}
+      stop: {type: number}
+      step: {type: number, exclusiveMinimum: 0}
+      unit: {type: string}
   threshold_sweep:
     type: object
     additionalProperties: false

@@ -75,14 +75,7 @@ STUDY_DECLARATION = {
                 "figure": {"$ref": "#/$defs/figure_names"},
                 "panel": {"type": "string"},
                 "fixed": {"$ref": "#/$defs/overrides"},
-                "vary": {
-                    "type": "object", "additionalProperties": False,
-                    "required": ["parameter", "start", "stop", "step", "unit"],
-                    "properties": {"parameter": {"$ref": "#/$defs/model_field"},
-                                   "start": {"type": "number"}, "stop": {"type": "number"},
-                                   "step": {"type": "number", "exclusiveMinimum": 0},
-                                   "unit": {"type": "string"}},
-                },
+                "vary": {"$ref": "#/$defs/parameter_grid"},
                 "phases": {"type": "integer", "minimum": 1, "maximum": 360},
                 "rates": {"enum": ["rest", "mode"]},
                 "amplitude": {
