@@ -12,7 +12,7 @@ import pytest
 from numba import njit
 from scipy.integrate import solve_ivp
 
-from dualspin.engine import BatchSolution, CompiledSystem, integrate_batch
+from dualspin.engine import BatchSolution, CompiledSystem, batch, integrate_batch
 from dualspin.engine._dop853 import build_driver, driver_key
 from dualspin.model.classic import (BRUSSELATOR_PARAMETERS, LORENZ_PARAMETERS, brusselator_rhs,
                                     brusselator_rhs_compiled, lorenz_rhs, lorenz_rhs_compiled)
@@ -266,6 +266,46 @@ def test_no_crossings_are_recorded_after_a_divergence():
     assert sol.status[0] == 1 and sol.t_diverged[0] == pytest.approx(8.0, rel=1e-9)
     assert sol.n_crossings[0] == 1
     assert sol.crossing_time[0, 0] == pytest.approx(1.5 * np.pi, rel=1e-9)
+
+
+@njit
+def velocity(x, p):
+    return x[1]
+
+
+def test_a_system_s_sections_share_one_driver_and_match_a_driver_per_section():
+    """A system declaring its sections runs its plain trajectories and each section on
+    one driver, the section chosen at run time; the results equal those of a driver
+    built for one section alone, bit for bit."""
+    both = CompiledSystem(pair_rhs, PAIR.state_names, PAIR.parameter_names,
+                          divergence=u_above_bound, sections=(position, velocity))
+    p, x = _params(omega=[1.0, 1.7]), _states()
+    kw = dict(sample_interval=0.5, max_crossings=6)
+    before = set(batch._DRIVERS)
+    on_x = integrate_batch(both, p, x, 12.0, section=position, **kw)
+    on_v = integrate_batch(both, p, x, 12.0, section=velocity, **kw)
+    plain = integrate_batch(both, p, x, 12.0, sample_interval=0.5)
+    assert len(set(batch._DRIVERS) - before) == 1
+    for shared, alone_section in ((on_x, position), (on_v, velocity)):
+        alone = integrate_batch(PAIR, p, x, 12.0, section=alone_section, **kw)
+        for name in ("samples", "final_state", "crossing_time", "crossing_state", "n_steps"):
+            np.testing.assert_array_equal(getattr(shared, name), getattr(alone, name))
+    np.testing.assert_array_equal(plain.samples, on_x.samples)
+    assert plain.crossing_time.shape == (2, 0)
+    # x = cos ωt: first upward crossing of x at 3π/(2ω), of v = −ω sin ωt at π/ω.
+    np.testing.assert_allclose(on_x.crossing_time[:, 0], 1.5 * np.pi / np.array([1.0, 1.7]),
+                               rtol=1e-9)
+    np.testing.assert_allclose(on_v.crossing_time[:, 0], np.pi / np.array([1.0, 1.7]),
+                               rtol=1e-9)
+
+
+@pytest.mark.parametrize("sections, message", [
+    ((position,) * 2, "each once"),
+    ((position, velocity, u_above_bound, pair_rhs, lorenz_rhs_compiled), "at most 4"),
+])
+def test_a_system_s_sections_are_checked(sections, message):
+    with pytest.raises(ValueError, match=message):
+        CompiledSystem(pair_rhs, PAIR.state_names, PAIR.parameter_names, sections=sections)
 
 
 # -- a bound on the divergence function's growth ------------------------------------------

@@ -199,7 +199,7 @@ def test_an_unknown_kernel_is_a_one_line_error_and_writes_nothing(tmp_path, caps
     code, err = cli(["kernels", "nope", "--out", str(stamp)], capsys)
     assert code == 2
     assert_one_paragraph(err, "dualspin kernels nope: error: kernel 'nope': must be one of "
-                              "rocket4, rocket4_section_delta1")
+                              "rocket4, rocket4_variational")
     assert not stamp.exists()
 
 

@@ -63,11 +63,8 @@ def test_a_case_integrates_with_the_drivers_it_declares_as_warmed_up(study, case
 
 
 def _user(kernel) -> dict:
-    """A case specification that uses ``kernel``: its model, and its section's state."""
-    spec = {"model": kernel.model}
-    if kernel.section is not None:
-        spec["component"] = kernel.section
-    return spec
+    """A case specification that uses ``kernel``: its model."""
+    return {"model": kernel.model}
 
 
 def test_every_driver_is_declared_by_the_studies_it_names():
@@ -77,7 +74,9 @@ def test_every_driver_is_declared_by_the_studies_it_names():
         assert not kernel.used_by("eigenvalues", _user(kernel))
         other = "brusselator" if kernel.model == "rocket4" else "rocket4"
         assert not kernel.used_by(kernel.studies[0], {**_user(kernel), "model": other})
-    assert kernels_for("projection_sequence", {"component": "delta2"}) == ["rocket4_section_delta2"]
+    # One driver for a model's trajectories and all its sections.
+    assert kernels_for("projection_sequence", {"component": "delta2"}) == ["rocket4"]
+    assert kernels_for("projection_sequence", {"component": "delta1"}) == ["rocket4"]
     assert kernels_for("hopf", {}) == ["rocket4", "rocket4_variational"]
     assert kernels_for("hopf", {"model": "brusselator"}) == ["brusselator",
                                                              "brusselator_variational"]

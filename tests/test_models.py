@@ -128,7 +128,7 @@ def test_brusselator_cases_use_the_brusselator_drivers(config):
     hopf = config["studies"]["hopf"]["cases"]["brusselator_b"]
     seq = config["studies"]["projection_sequence"]["cases"]["brusselator_b"]
     assert kernels_for("hopf", hopf) == ["brusselator", "brusselator_variational"]
-    assert kernels_for("projection_sequence", seq) == ["brusselator_section_x"]
+    assert kernels_for("projection_sequence", seq) == ["brusselator"]
     assert "dualspin.model.brusselator" in KERNELS["brusselator"].code_modules()
 
 
@@ -232,7 +232,7 @@ def test_the_worked_example_of_docs_runs_as_written(tmp_path, config):
     # mu = 2 ln(0.002) / 80 = -0.155, below the Hopf point by the window's length.
     predicted = 2.0 * math.log(0.001 / 0.5) / 80.0
     assert out["onset"] is not None and abs(out["onset"] - predicted) < 0.03
-    assert out["kernels"] == ["vanderpol", "vanderpol_variational", "vanderpol_section_x"]
+    assert out["kernels"] == ["vanderpol", "vanderpol_variational"]
 
 
 def test_strict_check_fails_on_a_failed_check_that_is_not_the_paper_s():

@@ -33,8 +33,8 @@ kept off their way:
 How the system enters the machine code
 --------------------------------------
 The functions below whose names end in ``_template`` are *not* compiled as they
-stand: they call the module globals ``_RHS``, ``_DIV`` and ``_SEC`` (placeholders
-here) and read ``_N``, ``_HAS_DIV``, ``_HAS_SEC`` and ``_HAS_LIPSCHITZ``.
+stand: they call the module globals ``_RHS``, ``_DIV`` and ``_SEC0`` … ``_SEC3``
+(placeholders here) and read ``_N``, ``_HAS_DIV``, ``_HAS_SEC`` and ``_HAS_LIPSCHITZ``.
 :func:`build_driver` copies them into a fresh namespace in which those names are the
 system's own ``@njit`` functions and constants and compiles the copies, so the
 right-hand side is a direct call.  Passing the ``@njit`` functions as *arguments*
@@ -71,6 +71,14 @@ Per-step event handling (all on the dense output of the accepted step
 * sample and save times inside the step are interpolated;
 * a sign change of the section function ``s(x, p)`` between the ends of the step
   (in the requested direction) is located in the same way.
+
+Sections
+--------
+A driver carries up to :data:`MAX_SECTIONS` section functions ``s_0 … s_3``, and the
+call chooses at run time which one it watches (``section_index``, −1 for none).  A
+system's Poincaré sections and its plain trajectories thus share one driver and one
+compilation: choosing costs one integer comparison per step, against the seconds of
+compiling a driver per section.
 """
 
 from __future__ import annotations
@@ -112,6 +120,7 @@ INITIAL_STEP_EXPONENT = 1.0 / 8.0
 LIPSCHITZ_MARGIN = 1e-6  # share of |g| kept for rounding where g is not evaluated
 ROOT_RTOL = 1e-12        # relative time tolerance of the event root finder
 ROOT_MAX_ITER = 200    # Illinois + bisection fallback converges far sooner
+MAX_SECTIONS = 4       # section functions one driver carries (_SEC0 … _SEC3)
 
 STATUS_OK = 0          # reached t_end
 STATUS_DIVERGED = 1    # divergence bound crossed or the state became non-finite
@@ -120,14 +129,14 @@ STATUS_FAILED = 2      # step size underflow or max_steps reached
 # Placeholders: rebound to the system's functions in each compiled copy of the templates.
 _RHS = None
 _DIV = None
-_SEC = None
+_SEC0 = _SEC1 = _SEC2 = _SEC3 = None     # the system's sections, unused slots _no_section
 _HAS_DIV = False
-_HAS_SEC = False
+_HAS_SEC = False          # the driver carries at least one section
 _HAS_LIPSCHITZ = False
 _N = 0        # the dimension n of the system; 0: read from the state at run time
 # ... and to the compiled copies of the templates, which call each other by these names.
 _dimension = _dense_eval = _below_bound = _step = _dense = _initial_step = None
-_event_value = _locate = _integrate_one = None
+_section_value = _event_value = _locate = _integrate_one = None
 
 
 # -- system-independent kernels ------------------------------------------------------------
@@ -411,10 +420,22 @@ def _initial_step_template(y0, f0, p, t_end, rtol, atol, y1, f1):
     return h
 
 
-def _event_value_template(use_section, sign, x, p):
-    """``sign · s(x, p)`` or ``sign · g(x, p)``; NaN counts as +∞ (beyond the event)."""
-    if use_section:
-        v = sign * _SEC(x, p)
+def _section_value_template(k, x, p):
+    """``s_k(x, p)``, the value of the driver's section ``k`` (0 ≤ k < ``MAX_SECTIONS``)."""
+    if k == 0:
+        return _SEC0(x, p)
+    if k == 1:
+        return _SEC1(x, p)
+    if k == 2:
+        return _SEC2(x, p)
+    return _SEC3(x, p)
+
+
+def _event_value_template(which, sign, x, p):
+    """``sign · s_which(x, p)`` (``which ≥ 0``) or ``sign · g(x, p)`` (``which < 0``); NaN
+    counts as +∞ (beyond the event)."""
+    if which >= 0:
+        v = sign * _section_value(which, x, p)
     else:
         v = sign * _DIV(x, p)
     if v != v:
@@ -422,7 +443,7 @@ def _event_value_template(use_section, sign, x, p):
     return v
 
 
-def _locate_template(use_section, sign, p, a, fa, b, fb, t_old, h, y_old, F, buf):
+def _locate_template(which, sign, p, a, fa, b, fb, t_old, h, y_old, F, buf):
     """Root of the event function on ``[a, b]`` ⊂ step, with ``fa ≤ 0 < fb`` (after ``sign``).
 
     Illinois method (regula falsi whose retained end has its value halved when it
@@ -442,7 +463,7 @@ def _locate_template(use_section, sign, p, a, fa, b, fb, t_old, h, y_old, F, buf
             if not (a < c < b):
                 break
         _dense_eval((c - t_old) / h, y_old, F, buf)
-        fc = _event_value(use_section, sign, buf, p)
+        fc = _event_value(which, sign, buf, p)
         if fc > 0.0:
             b, fb = c, fc
             if side == 1:
@@ -461,7 +482,7 @@ def _locate_template(use_section, sign, p, a, fa, b, fb, t_old, h, y_old, F, buf
 
 
 def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, save_order,
-                            section_direction, rtol, atol, lipschitz, max_steps,
+                            section_direction, section_index, rtol, atol, lipschitz, max_steps,
                             samples, saved, final_state, cross_time, cross_state, work):
     """Integrate one trajectory over ``[0, t_end]``; fill its rows of the outputs.
 
@@ -513,9 +534,10 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
     _copy(y, final_state)
     if stop:
         return STATUS_DIVERGED, 0.0, 0, 0, 0
+    watch = _HAS_SEC and section_index >= 0    # a section is watched
     s_prev = 0.0
-    if _HAS_SEC:
-        s_prev = _SEC(y, p)
+    if watch:
+        s_prev = _section_value(section_index, y, p)
 
     t = 0.0
     h_abs = _initial_step(y, f, p, t_end, rtol, atol, tmp, buf)
@@ -577,8 +599,8 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
                     _copy(y_new, x_ref)
         crossing = False
         s_new = 0.0
-        if _HAS_SEC:
-            s_new = _SEC(y_new, p)
+        if watch:
+            s_new = _section_value(section_index, y_new, p)
             crossing = (n_cross < max_crossings and t_new >= transient
                         and _crosses(s_prev, s_new, section_direction))
         if (diverged or crossing or (i_sample < n_samples and sample_time[i_sample] < t_new)
@@ -590,11 +612,11 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
             if not g_prev_known:
                 g_prev = _DIV(y, p)
             gb = g_new if g_new == g_new else np.inf
-            t_stop = _locate(False, 1.0, p, t, g_prev, t_new, gb, t, h, y, F, buf)
+            t_stop = _locate(-1, 1.0, p, t, g_prev, t_new, gb, t, h, y, F, buf)
             _dense_eval((t_stop - t) / h, y, F, y_stop)
-            if _HAS_SEC:
+            if watch:
                 # The section is watched up to the divergence, not to the step's end.
-                s_new = _SEC(y_stop, p)
+                s_new = _section_value(section_index, y_stop, p)
                 crossing = (n_cross < max_crossings and t_stop >= transient
                             and _crosses(s_prev, s_new, section_direction))
 
@@ -616,7 +638,7 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
 
         if crossing:
             sign = 1.0 if s_prev < 0.0 else -1.0
-            tc = _locate(True, sign, p, t, sign * s_prev, t_stop, sign * s_new, t, h, y, F, buf)
+            tc = _locate(section_index, sign, p, t, sign * s_prev, t_stop, sign * s_new, t, h, y, F, buf)
             # The crossing found in the step that contains the end of the transient
             # may itself precede it.
             if tc >= transient:
@@ -640,7 +662,7 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
 
 
 def _driver_template(params, x0, order, t_end, transient, sample_time, save_time, save_order,
-                     section_direction, rtol, atol, lipschitz, max_steps, samples, saved, final_time,
+                     section_direction, section_index, rtol, atol, lipschitz, max_steps, samples, saved, final_time,
                      final_state, status, n_steps, n_rejected, cross_time, cross_state,
                      n_crossings):
     """All trajectories ``order[j]`` of a chunk, in parallel over ``j``.
@@ -657,7 +679,7 @@ def _driver_template(params, x0, order, t_end, transient, sample_time, save_time
         work = np.empty((WORK_ROWS, _dimension(x0[i])))
         st, tf, na, nr, nc = _integrate_one(
             params[i], x0[i], t_end, transient, sample_time, save_time, save_order,
-            section_direction, rtol, atol, lipschitz, max_steps, samples[i], saved[i],
+            section_direction, section_index, rtol, atol, lipschitz, max_steps, samples[i], saved[i],
             final_state[i], cross_time[i], cross_state[i], work)
         status[i] = st
         final_time[i] = tf
@@ -673,6 +695,7 @@ _TEMPLATES = {
     "_step": _step_template,
     "_dense": _dense_template,
     "_initial_step": _initial_step_template,
+    "_section_value": _section_value_template,
     "_event_value": _event_value_template,
     "_locate": _locate_template,
     "_integrate_one": _integrate_one_template,
@@ -803,12 +826,23 @@ def _dimension_constant(dimension) -> int:
     return int(dimension)
 
 
-def driver_key(rhs, divergence=None, section=None, dimension=None, lipschitz=False) -> str | None:
+def _sections(sections) -> tuple:
+    """``sections`` (None, one ``@njit`` function or a sequence of them) as a tuple of at
+    most :data:`MAX_SECTIONS` functions."""
+    if sections is None:
+        return ()
+    out = tuple(sections) if isinstance(sections, (tuple, list)) else (sections,)
+    if len(out) > MAX_SECTIONS:
+        raise ValueError(f"{len(out)} sections: a driver carries at most {MAX_SECTIONS}")
+    return out
+
+
+def driver_key(rhs, divergence=None, sections=(), dimension=None, lipschitz=False) -> str | None:
     """SHA-256 (hex) of everything the compiled driver of one system depends on.
 
     That is: the source closure (:func:`dualspin.sources.source_digest`) of every
     module defining a function compiled into the driver — the system's ``rhs``,
-    ``divergence`` and ``section``, every ``@njit`` function they call, this module's
+    ``divergence`` and ``sections``, every ``@njit`` function they call, this module's
     templates and helpers — so a change in any module those import (the parameter
     slots that :mod:`dualspin.model.parameters` fixes, say) counts; the bytecode of
     those functions and the values of the globals Numba freezes into them (slot
@@ -819,14 +853,15 @@ def driver_key(rhs, divergence=None, section=None, dimension=None, lipschitz=Fal
     not cached on disk.
     """
     div = _never_diverges if divergence is None else divergence
-    sec = _no_section if section is None else section
-    code = _kernel_code([rhs, div, sec, *_TEMPLATES.values(), _driver_template])
+    secs = _sections(sections)
+    code = _kernel_code([rhs, div, *(secs or (_no_section,)), *_TEMPLATES.values(),
+                         _driver_template])
     if code is None:
         return None
     modules, texts = code
     parts = [f"python {sys.version}", f"numpy {np.__version__}",
              f"numba {numba.__version__}", f"llvmlite {llvmlite.__version__}",
-             f"divergence {divergence is not None} section {section is not None}",
+             f"divergence {divergence is not None} sections {len(secs)}",
              f"dimension {_dimension_constant(dimension)}",
              f"lipschitz {bool(lipschitz) and divergence is not None}"]
     try:
@@ -839,7 +874,7 @@ def driver_key(rhs, divergence=None, section=None, dimension=None, lipschitz=Fal
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
 
-def build_driver(rhs, divergence=None, section=None, dimension=None, lipschitz=False):
+def build_driver(rhs, divergence=None, sections=(), dimension=None, lipschitz=False):
     """Compile (or load from Numba's on-disk cache) the batch driver for one system.
 
     ``dimension`` is the number of states ``n`` the driver is built for: it enters
@@ -851,15 +886,20 @@ def build_driver(rhs, divergence=None, section=None, dimension=None, lipschitz=F
     depends on has changed since it was written, and every system has its own
     cache entry.  Without a key (``disk_cached`` False) the driver is compiled in
     every process.  Compilation is lazy: it happens at the first call.
+    ``sections`` (one ``@njit`` function or up to :data:`MAX_SECTIONS` of them) are the
+    section functions the driver can watch; its ``section_index`` argument chooses
+    one (−1: none).
     """
     div = _never_diverges if divergence is None else divergence
-    sec = _no_section if section is None else section
+    secs = _sections(sections)
+    slots = secs + (_no_section,) * (MAX_SECTIONS - len(secs))
     namespace = dict(globals())
     n = _dimension_constant(dimension)
-    namespace.update(_RHS=rhs, _DIV=div, _SEC=sec, _HAS_DIV=divergence is not None,
-                     _HAS_SEC=section is not None, _N=n,
-                     _HAS_LIPSCHITZ=bool(lipschitz) and divergence is not None)
-    key = driver_key(rhs, divergence, section, dimension, lipschitz)
+    namespace.update(_RHS=rhs, _DIV=div, _HAS_DIV=divergence is not None,
+                     _HAS_SEC=bool(secs), _N=n,
+                     _HAS_LIPSCHITZ=bool(lipschitz) and divergence is not None,
+                     **{f"_SEC{k}": fn for k, fn in enumerate(slots)})
+    key = driver_key(rhs, divergence, secs, dimension, lipschitz)
     disk_cached = key is not None
     digest = key[:24] if key is not None else "uncached"
     label = re.sub(r"\W", "_", getattr(rhs, "__name__", "rhs"))[:40] + f"_n{n}"

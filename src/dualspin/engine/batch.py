@@ -51,7 +51,9 @@ Poincaré section
 from ``< 0`` to ``≥ 0`` (direction +1), from ``> 0`` to ``≤ 0`` (−1) or either (0)
 is located on the dense output (Illinois method, ``1e-12`` relative in time).
 Two crossings inside one step (a grazing pass) cancel out and are missed, as
-with ``solve_ivp`` events.
+with ``solve_ivp`` events.  A system may declare its sections (``sections``): its
+driver then carries all of them, and its plain trajectories and every one of its
+sections share that one driver, compiled once.
 
 Shapes and units
 ----------------
@@ -138,6 +140,12 @@ class CompiledSystem:
         again while ``‖w∘(x − x_ref)‖₂ ≤ −g(x_ref)`` (less a millionth), so that far from the
         bound the check costs a distance instead of ``g``.  The results are those
         of evaluating ``g`` at every step.  None: ``g`` at every step.
+    sections:
+        The system's Poincaré sections, ``@njit`` functions ``s(x, p) -> float`` (at
+        most :data:`dualspin.engine._dop853.MAX_SECTIONS`), compiled into its one
+        driver: integrating with any of them, or with none, runs that driver.  A
+        section passed to :func:`integrate_batch` that is not among them has a driver
+        of its own.
     """
 
     rhs: Any
@@ -145,6 +153,7 @@ class CompiledSystem:
     parameter_names: tuple[str, ...]
     divergence: Any = None
     divergence_lipschitz: Any = None
+    sections: tuple = ()
 
     def __post_init__(self):
         # Accept lists for the names but store tuples: the system is hashable.
@@ -156,6 +165,13 @@ class CompiledSystem:
         _require_njit("rhs", self.rhs, "rhs(x, p, out) -> None")
         if self.divergence is not None:
             _require_njit("divergence", self.divergence, "g(x, p) -> float")
+        sections = tuple(self.sections)
+        for k, fn in enumerate(sections):
+            _require_njit(f"sections[{k}]", fn, "s(x, p) -> float")
+        if len(sections) > _dop853.MAX_SECTIONS or len(set(sections)) != len(sections):
+            raise ValueError(f"sections: {len(sections)} functions given; must be at most "
+                             f"{_dop853.MAX_SECTIONS}, each once")
+        object.__setattr__(self, "sections", sections)
         if self.divergence_lipschitz is not None:
             object.__setattr__(self, "divergence_lipschitz",
                                _lipschitz(self.divergence_lipschitz, self.state_names,
@@ -243,7 +259,7 @@ class BatchSolution:
         return self.status != STATUS_OK
 
 
-# One compiled driver per (rhs, divergence, section, dimension, Lipschitz bound or not)
+# One compiled driver per (rhs, divergence, sections, dimension, Lipschitz bound or not)
 # and process.  The lock also
 # serialises the parallel launches: Numba's default threading layer does not
 # support launches from several Python threads at once.
@@ -318,26 +334,36 @@ class _WatchedDriver:
                      extra={"kernels": "compiled"})
 
 
-def _driver_label(system: CompiledSystem, section) -> str:
-    """The system's name in the messages: its right-hand side and the events watched."""
+def _driver_label(system: CompiledSystem, sections: tuple) -> str:
+    """The system's name in the messages: its right-hand side and the events it watches."""
     label = getattr(system.rhs, "__name__", "rhs")
+    names = ", ".join(getattr(s, "__name__", "") for s in sections)
     events = [f"divergence {getattr(system.divergence, '__name__', '')}".rstrip()
               if system.divergence is not None else "",
-              f"section {getattr(section, '__name__', '')}".rstrip() if section is not None else ""]
+              (f"sections {names}" if len(sections) > 1 else f"section {names}")
+              if sections else ""]
     events = [e for e in events if e]
     return f"{label} ({', '.join(events)})" if events else label
 
 
 def _driver_for(system: CompiledSystem, section):
+    """The driver that integrates ``system`` watching ``section`` (None: no section),
+    and the index of ``section`` among the driver's sections (−1 for none): the
+    system's own driver, unless ``section`` is not one of its ``sections``."""
+    if section is None or section in system.sections:
+        sections = system.sections
+    else:
+        sections = (section,)
+    index = sections.index(section) if section is not None else -1
     lipschitz = system.divergence_lipschitz is not None
-    key = (system.rhs, system.divergence, section, system.dimension, lipschitz)
+    key = (system.rhs, system.divergence, sections, system.dimension, lipschitz)
     with _LOCK:
         if key not in _DRIVERS:
-            driver, disk_cached = _dop853.build_driver(system.rhs, system.divergence, section,
+            driver, disk_cached = _dop853.build_driver(system.rhs, system.divergence, sections,
                                                        system.dimension, lipschitz)
             _DRIVERS[key] = driver
-            _WATCHED[key] = _WatchedDriver(driver, _driver_label(system, section), disk_cached)
-        return _WATCHED[key]
+            _WATCHED[key] = _WatchedDriver(driver, _driver_label(system, sections), disk_cached)
+        return _WATCHED[key], index
 
 
 def integrate_batch(system: CompiledSystem, params, x0, t_end: float, *,
@@ -448,7 +474,7 @@ def integrate_batch(system: CompiledSystem, params, x0, t_end: float, *,
     lipschitz = np.ascontiguousarray(system.divergence_lipschitz if
                                      system.divergence_lipschitz is not None else np.zeros(n))
     if N:
-        driver = _driver_for(system, section)
+        driver, section_index = _driver_for(system, section)
         threads = numba.get_num_threads()
         for start in range(0, N, chunk_size):
             stop = min(start + chunk_size, N)
@@ -460,7 +486,8 @@ def integrate_batch(system: CompiledSystem, params, x0, t_end: float, *,
             rows = slice(start, stop)
             with _LOCK:
                 driver(params[rows], x0[rows], order.astype(np.int64), t_end, transient,
-                       sample_time, save_sorted, save_order, section_direction, rtol, atol,
+                       sample_time, save_sorted, save_order, section_direction,
+                       section_index, rtol, atol,
                        lipschitz, max_steps, samples[rows], saved[rows], final_time[rows],
                        final_state[rows], status[rows], n_steps[rows], n_rejected[rows],
                        crossing_time[rows], crossing_state[rows], n_crossings[rows])

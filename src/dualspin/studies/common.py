@@ -72,11 +72,14 @@ def model_compiled_system(model: Model) -> CompiledSystem:
     Its parameter vectors are ``model.pack(p, bound)``, the divergence bound inside them
     (last); the Lipschitz weights of the divergence function let the integrator skip
     evaluating it far from the bound (:mod:`dualspin.model.rocket4` derives the rocket's).
+    It carries the model's Poincaré sections, so that its trajectories and all its
+    sections run one compiled driver.
     """
     return CompiledSystem(rhs=model.rhs_compiled, state_names=model.state_names,
                           parameter_names=model.vector_names,
                           divergence=model.divergence_compiled,
-                          divergence_lipschitz=model.divergence_lipschitz)
+                          divergence_lipschitz=model.divergence_lipschitz,
+                          sections=tuple(model.sections.values()))
 
 
 def model_system(model: Model, divergence_bound: float) -> System:

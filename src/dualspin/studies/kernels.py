@@ -2,8 +2,10 @@ r"""The compiled integration drivers of the studies: which case uses which, and 
 
 A *driver* is the DOP853 integrator of :func:`dualspin.engine.batch.integrate_batch`
 compiled together with one system's kernels: its right-hand side, its divergence
-function and, if it records one, its Poincaré section.  Compiling one takes seconds
-(6–7 s on an idle machine); Numba's on-disk cache then holds it for every later
+function and its Poincaré sections (the call chooses which section it watches, if
+any).  A model has two: ``<model>`` for its trajectories and sections, and
+``<model>_variational`` for its variational equations.  Compiling one takes seconds
+(10–14 s on a 2-core machine); Numba's on-disk cache then holds it for every later
 process, which loads it in tenths of a second.  Two jobs that start together on a
 fresh machine would both compile the driver they share.  The workflow therefore
 compiles every driver its cases need in a job of its own (``dualspin kernels NAME``)
@@ -59,9 +61,6 @@ class Kernel:
         The module that builds the model (its code is the driver's).
     studies:
         The studies (configuration names) whose cases of this model integrate with it.
-    section:
-        The state whose Poincaré section (its rate, from the model's ``sections``) it
-        records, or None.
     variational:
         The driver of the model's variational equations
         (:func:`dualspin.engine.variational.variational_system`), which the
@@ -71,15 +70,13 @@ class Kernel:
     model: str
     module: str
     studies: tuple[str, ...]
-    section: str | None = None
     variational: bool = False
 
     def used_by(self, study: str, spec: dict) -> bool:
         """Whether case ``spec`` (its block under ``studies.<study>.cases``) of ``study``
-        integrates with this driver: the study integrates with it, the case runs its
-        model and, for a section, projects its state."""
-        return (study in self.studies and spec.get("model", DEFAULT_MODEL) == self.model
-                and (self.section is None or spec.get("component") == self.section))
+        integrates with this driver: the study integrates with it and the case runs its
+        model."""
+        return study in self.studies and spec.get("model", DEFAULT_MODEL) == self.model
 
     def code_modules(self) -> tuple[str, ...]:
         """The modules whose code the driver is built from (the warm-up's code version):
@@ -92,27 +89,23 @@ class Kernel:
 
     def describe(self) -> str:
         """One line: what the driver integrates and which cases use it."""
-        what = f"model {self.model}" + (" (variational equations)" if self.variational else "")
-        if self.section is not None:
-            what += f", section d{self.section}/dt = 0"
-        cases = f" cases with component = {self.section}" if self.section is not None else ""
-        return f"{what}; for {', '.join(self.studies)}{cases}"
+        what = (f"model {self.model}" + (" (variational equations)" if self.variational
+                                          else " (trajectories and Poincaré sections)"))
+        return f"{what}; for {', '.join(self.studies)}"
 
 
 def _kernels() -> dict[str, Kernel]:
-    """One driver per model and kind a study integrates with: ``<model>`` (plain
-    trajectories), ``<model>_section_<state>`` for each state with a section, and
-    ``<model>_variational``, each for the studies that declare it."""
+    """Two drivers per model: ``<model>`` (its trajectories and all its sections), for
+    the studies that integrate trajectories or sections, and ``<model>_variational``
+    for those that integrate its variational equations."""
     by_kind = {kind: tuple(name for name, study in study_catalog().items()
                            if kind in study.integrates) for kind in INTEGRATES}
+    plain = tuple(name for name, study in study_catalog().items()
+                  if {"trajectories", "sections"} & set(study.integrates))
     out: dict[str, Kernel] = {}
     for name, model in model_catalog().items():
-        if by_kind["trajectories"]:
-            out[name] = Kernel(name, model.module, by_kind["trajectories"])
-        if by_kind["sections"]:
-            for state in model.sections:
-                out[f"{name}_section_{state}"] = Kernel(name, model.module, by_kind["sections"],
-                                                        section=state)
+        if plain:
+            out[name] = Kernel(name, model.module, plain)
         if by_kind["variational"]:
             out[f"{name}_variational"] = Kernel(name, model.module, by_kind["variational"],
                                                 variational=True)
@@ -172,7 +165,8 @@ def warm_up(name: str) -> WarmUp:
         from ..engine.variational import variational_system
 
         system = variational_system(system, model.jacobian_compiled)
-    section = model.sections[kernel.section] if kernel.section is not None else None
+    # A section, if the model has one: the driver is the same for all and for none.
+    section = next(iter(model.sections.values()), None) if not kernel.variational else None
     records = _KernelRecords()
     level = batch.log.level
     batch.log.addHandler(records)
