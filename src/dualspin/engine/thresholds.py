@@ -41,7 +41,12 @@ The end time matters when divergence is slow.  :func:`converged_critical_values`
 repeats the search with ``t_end`` doubled until the critical value moves by less than
 a relative ``convergence`` (plus the bracket tolerance).  A trajectory divergent by
 ``t`` is divergent by ``2t``, so each rung's divergent end bounds the next rung's
-bracket.
+bracket, and the search on a rung starts from the last one's bracket: it runs the
+last bounded end at the new end time and, only while that diverges, steps away from
+the divergent end, doubling the step.  A bracket that did not move costs one run, one
+that moved by δ about ``2 log2(δ/τ)`` runs, against ``log2(W/τ)`` for the whole
+width W.  The last rungs are the costly ones (their runs are the longest), and there
+the brackets barely move.  A problem that has converged is not run again.
 
 Every integrated run is logged (``probe_*``) with its status and stop time.
 """
@@ -113,8 +118,10 @@ class ThresholdBracket:
 class ThresholdLadder:
     """The search repeated at growing end times.
 
-    ``final`` is the last rung computed (every problem is recomputed on each rung);
-    ``end_time_used[k]`` is the end time at which problem k first met the convergence.
+    ``final`` is the last rung computed; a problem that converged on an earlier rung
+    was not run again, and its entries there are those of the rung at which it
+    converged.  ``end_time_used[k]`` is the end time at which problem k first met the
+    convergence.
     """
 
     rungs: list[ThresholdBracket] = field(default_factory=list)
@@ -220,105 +227,219 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
     the parameters held: the run at μ starts from ``x0 + μ·state_direction`` (the size
     of a disturbance of the equilibrium ``x0``).
     """
-    ray = direction is not None or state_direction is not None
-    index = -1 if ray else system.parameter_index(parameter)
-    params = np.atleast_2d(np.asarray(params, dtype=float))
-    x0 = np.atleast_2d(np.asarray(x0, dtype=float))
-    k = max(params.shape[0], x0.shape[0], np.size(lower), np.size(upper),
-            np.atleast_2d(direction).shape[0] if direction is not None else 1,
-            np.atleast_2d(state_direction).shape[0] if state_direction is not None else 1)
-    params = np.broadcast_to(params, (k, params.shape[1])).copy()
-    x0 = np.broadcast_to(x0, (k, x0.shape[1])).copy()
-    lo, hi = _broadcast("lower", lower, k), _broadcast("upper", upper, k)
-    tol = _broadcast("tolerance", tolerance, k)
-    if np.any(hi <= lo):
-        bad = int(np.flatnonzero(hi <= lo)[0])
-        raise ValueError(f"upper = {hi[bad]!r} must be > lower = {lo[bad]!r} (problem {bad})")
-    if np.any(tol <= 0):
-        raise ValueError(f"tolerance must be > 0, got {tol.tolist()}")
-    if points is None:
-        points = probes_per_round(k)
-    if points < 1:
-        raise ValueError(f"points = {points!r}: must be an integer >= 1")
+    problems = _Problems.of(system, params, parameter, lower, upper, x0, tolerance, points,
+                            direction, state_direction)
+    run = problems.runs(system, parameter, t_end, rtol, atol, max_steps)
+    search = _Search(problems.k, t_end)
+    search.check_ends(run, np.arange(problems.k), problems.lo, problems.hi)
+    search.narrow(run, problems.tol, problems.points, progress, max_rounds)
+    return search.bracket(parameter, run)
 
-    if direction is not None:
-        direction = np.broadcast_to(np.asarray(direction, dtype=float), params.shape).copy()
-        if not np.all(np.isfinite(direction)) or not np.any(direction, axis=1).all():
-            raise ValueError("direction must be finite and non-zero for every problem, got "
-                             f"{direction.tolist()}")
-    if state_direction is not None:
-        state_direction = np.broadcast_to(np.asarray(state_direction, dtype=float),
-                                          x0.shape).copy()
-        if not np.all(np.isfinite(state_direction)) or not np.any(state_direction, axis=1).all():
-            raise ValueError("state_direction must be finite and non-zero for every problem")
-    run = _Runs(system, params, x0, index, parameter, t_end, rtol, atol, max_steps, direction,
-                state_direction)
-    rows = np.arange(k)
-    s_ends, t_ends, r_ends = run(np.concatenate([rows, rows]), np.concatenate([lo, hi]))
-    s_lo, s_hi = s_ends[:k], s_ends[k:]
-    failed = (s_lo == FAILED) | (s_hi == FAILED)
-    d_lo, d_hi = s_lo == DIVERGED, s_hi == DIVERGED
-    bracketed = ~failed & (d_lo != d_hi)
-    reason = np.full(k, "", dtype=object)
-    for kk in range(k):
-        if failed[kk]:
-            reason[kk] = "checked end: " + "; ".join(r for r in (r_ends[kk], r_ends[k + kk]) if r)
-        elif not bracketed[kk]:
-            both = "divergent" if d_lo[kk] else "bounded"
-            reason[kk] = (f"no change in [{lo[kk]:.10g}, {hi[kk]:.10g}]: both ends {both} "
-                          f"by t = {t_end:g} s")
-    good = np.where(bracketed & ~d_lo, lo, hi)        # bounded side
-    bad = np.where(bracketed & ~d_lo, hi, lo)         # divergent side
-    t_bad = np.where(bracketed & ~d_lo, t_ends[k:], t_ends[:k])
-    evaluations, rounds = 2 * k, 0
-    frac = np.arange(1, points + 1) / (points + 1)
-    resolved = np.zeros(k, bool)      # bracket as narrow as floating point allows
-    while True:
-        open_ = np.flatnonzero(bracketed & ~failed & ~resolved
-                               & (np.abs(bad - good) > tol * (1 + 1e-12)))
-        if open_.size == 0:
-            break
-        if rounds >= max_rounds:
-            raise RuntimeError(f"critical_values: {open_.size} bracket(s) still wider than the "
-                               f"tolerance after max_rounds = {max_rounds} rounds")
-        trial = good[open_, None] + (bad - good)[open_, None] * frac[None, :]   # (O, P) from the bounded side
-        inside = (trial != good[open_, None]) & (trial != bad[open_, None])
-        stuck = ~inside.any(axis=1)
-        resolved[open_[stuck]] = True
-        if stuck.all():
-            break
-        open_, trial = open_[~stuck], trial[~stuck]
-        rounds += 1
-        st, t, why = run(np.repeat(open_, points), trial.ravel())
-        st, t, why = st.reshape(trial.shape), t.reshape(trial.shape), why.reshape(trial.shape)
-        evaluations += st.size
-        for row, (kk, sk) in enumerate(zip(open_, st)):
-            not_bounded = np.flatnonzero(sk != REACHED_END)
-            first = int(not_bounded[0]) if not_bounded.size else points
-            if first < points and sk[first] == FAILED:
-                below = trial[row, first - 1] if first > 0 else good[kk]
-                later = np.flatnonzero(sk[first + 1:] == DIVERGED)
-                above = trial[row, first + 1 + later[0]] if later.size else bad[kk]
-                failed[kk] = True
-                reason[kk] = (f"{why[row, first]}: the search needs this run; the critical "
-                              f"value lies in [{min(below, above):.10g}, "
-                              f"{max(below, above):.10g}], on either side of it")
-                continue
-            if first > 0:
-                good[kk] = trial[row, first - 1]
-            if first < points:
-                bad[kk], t_bad[kk] = trial[row, first], t[row, first]
-        if progress:
-            width = np.max(np.abs(bad - good)[open_])
-            lost = int(failed[open_].sum())
-            progress(f"t_end = {t_end:g}: round {rounds}, {open_.size} open bracket(s), "
-                     f"widest {width:.3g}" + (f", {lost} stopped by a solver failure"
-                                              if lost else ""))
-    number = bracketed & ~failed
-    nan = np.where(number, 0.0, np.nan)
-    return ThresholdBracket(parameter, float(t_end), good + nan, bad + nan, bracketed,
-                            np.where(number, t_bad, np.nan), rounds, evaluations, failed, reason,
-                            *run.arrays())
+
+@dataclass
+class _Problems:
+    """The K problems of a search, validated and broadcast (see :func:`critical_values`)."""
+
+    k: int
+    index: int
+    params: np.ndarray
+    x0: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    tol: np.ndarray
+    points: int
+    direction: np.ndarray | None
+    state_direction: np.ndarray | None
+
+    def runs(self, system, parameter: str, t_end: float, rtol, atol, max_steps) -> _Runs:
+        """The runs of these problems at end time ``t_end``."""
+        return _Runs(system, self.params, self.x0, self.index, parameter, t_end, rtol, atol,
+                     max_steps, self.direction, self.state_direction)
+
+    @classmethod
+    def of(cls, system, params, parameter, lower, upper, x0, tolerance, points, direction,
+           state_direction) -> _Problems:
+        ray = direction is not None or state_direction is not None
+        index = -1 if ray else system.parameter_index(parameter)
+        params = np.atleast_2d(np.asarray(params, dtype=float))
+        x0 = np.atleast_2d(np.asarray(x0, dtype=float))
+        k = max(params.shape[0], x0.shape[0], np.size(lower), np.size(upper),
+                np.atleast_2d(direction).shape[0] if direction is not None else 1,
+                np.atleast_2d(state_direction).shape[0] if state_direction is not None else 1)
+        params = np.broadcast_to(params, (k, params.shape[1])).copy()
+        x0 = np.broadcast_to(x0, (k, x0.shape[1])).copy()
+        lo, hi = _broadcast("lower", lower, k), _broadcast("upper", upper, k)
+        tol = _broadcast("tolerance", tolerance, k)
+        if np.any(hi <= lo):
+            bad = int(np.flatnonzero(hi <= lo)[0])
+            raise ValueError(f"upper = {hi[bad]!r} must be > lower = {lo[bad]!r} (problem {bad})")
+        if np.any(tol <= 0):
+            raise ValueError(f"tolerance must be > 0, got {tol.tolist()}")
+        if points is None:
+            points = probes_per_round(k)
+        if points < 1:
+            raise ValueError(f"points = {points!r}: must be an integer >= 1")
+
+        if direction is not None:
+            direction = np.broadcast_to(np.asarray(direction, dtype=float), params.shape).copy()
+            if not np.all(np.isfinite(direction)) or not np.any(direction, axis=1).all():
+                raise ValueError("direction must be finite and non-zero for every problem, got "
+                                 f"{direction.tolist()}")
+        if state_direction is not None:
+            state_direction = np.broadcast_to(np.asarray(state_direction, dtype=float),
+                                              x0.shape).copy()
+            if not np.all(np.isfinite(state_direction)) or not np.any(state_direction, axis=1).all():
+                raise ValueError("state_direction must be finite and non-zero for every problem")
+        return cls(k, index, params, x0, lo, hi, tol, points, direction, state_direction)
+
+
+class _Search:
+    """The brackets of K problems at one end time while they are searched.
+
+    ``good``/``bad`` are the bounded and the divergent end of each bracket, ``t_bad``
+    the stop time of the run at ``bad``; ``bracketed`` says the ends were established,
+    ``failed`` that a solver failure stopped the search (``reason`` says why).
+    """
+
+    def __init__(self, k: int, t_end: float):
+        self.t_end = t_end
+        self.good, self.bad, self.t_bad = np.zeros(k), np.zeros(k), np.full(k, np.nan)
+        self.bracketed, self.failed = np.zeros(k, bool), np.zeros(k, bool)
+        self.resolved = np.zeros(k, bool)    # bracket as narrow as floating point allows
+        self.reason = np.full(k, "", dtype=object)
+        self.evaluations = self.rounds = 0
+
+    def check_ends(self, run: _Runs, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> None:
+        """Run problems ``rows`` at both ends of ``[lo, hi]`` (values per row): a bracket
+        where exactly one end diverges."""
+        k = rows.size
+        if not k:
+            return
+        s_ends, t_ends, r_ends = run(np.concatenate([rows, rows]), np.concatenate([lo, hi]))
+        self.evaluations += 2 * k
+        s_lo, s_hi = s_ends[:k], s_ends[k:]
+        failed = (s_lo == FAILED) | (s_hi == FAILED)
+        d_lo, d_hi = s_lo == DIVERGED, s_hi == DIVERGED
+        bracketed = ~failed & (d_lo != d_hi)
+        for j, kk in enumerate(rows):
+            if failed[j]:
+                self.reason[kk] = "checked end: " + "; ".join(
+                    r for r in (r_ends[j], r_ends[k + j]) if r)
+            elif not bracketed[j]:
+                both = "divergent" if d_lo[j] else "bounded"
+                self.reason[kk] = (f"no change in [{lo[j]:.10g}, {hi[j]:.10g}]: both ends "
+                                   f"{both} by t = {self.t_end:g} s")
+        up = bracketed & ~d_lo                  # diverges above: lo is the bounded end
+        self.good[rows] = np.where(up, lo, hi)
+        self.bad[rows] = np.where(up, hi, lo)
+        self.t_bad[rows] = np.where(up, t_ends[k:], t_ends[:k])
+        self.failed[rows], self.bracketed[rows] = failed, bracketed
+
+    def carry(self, rung: ThresholdBracket, rows: np.ndarray) -> None:
+        """Problems ``rows`` keep their brackets of an earlier ``rung`` (not run again)."""
+        self.good[rows], self.bad[rows] = rung.bounded_side[rows], rung.divergent_side[rows]
+        self.t_bad[rows] = rung.t_diverged[rows]
+        self.bracketed[rows], self.failed[rows] = rung.bracketed[rows], rung.failed[rows]
+        self.reason[rows] = rung.reason[rows]
+        self.resolved[rows] = True
+
+    def expand(self, run: _Runs, rows: np.ndarray, guess: np.ndarray, bad: np.ndarray,
+               t_bad: np.ndarray, limit: np.ndarray, tol: np.ndarray) -> None:
+        """Brackets of problems ``rows`` from a value ``bad`` known to diverge by this end
+        time (at ``t_bad``) and a ``guess`` of a bounded one: run the guess, and while it
+        diverges step away from ``bad`` with the step doubled each time, up to ``limit``
+        (the bounded end of the problem's original bracket), which closes the search.
+
+        A bracket that moved by δ is found in about ``2 log2(δ/τ)`` runs instead of the
+        ``log2(W/τ)`` of a search over the whole width W, and in one run where it did
+        not move.
+        """
+        self.bad[rows], self.t_bad[rows] = bad, t_bad
+        toward = np.sign(limit - bad)
+        step = np.maximum(np.abs(guess - bad), tol)
+        trial = np.clip(guess, np.minimum(bad, limit), np.maximum(bad, limit))
+        open_ = np.arange(rows.size)
+        while open_.size:
+            kk = rows[open_]
+            st, t, why = run(kk, trial[open_])
+            self.evaluations += open_.size
+            keep = []
+            for j, (o, status) in enumerate(zip(open_, st)):
+                problem = rows[o]
+                if status == REACHED_END:
+                    self.good[problem], self.bracketed[problem] = trial[o], True
+                elif status == FAILED:
+                    self.failed[problem] = True
+                    ends = sorted((float(limit[o]), float(self.bad[problem])))
+                    self.reason[problem] = (f"{why[j]}: the search needs this run; the critical "
+                                            f"value lies in [{ends[0]:.10g}, {ends[1]:.10g}]")
+                elif trial[o] == limit[o]:
+                    side = "above" if toward[o] < 0 else "below"
+                    self.reason[problem] = (f"no change {side} {limit[o]:.10g}: divergent by "
+                                            f"t = {self.t_end:g} s at the end of the bracket")
+                else:
+                    self.bad[problem], self.t_bad[problem] = trial[o], t[j]
+                    step[o] *= 2.0
+                    nxt = bad[o] + toward[o] * step[o]
+                    trial[o] = limit[o] if (nxt - limit[o]) * toward[o] >= 0 else nxt
+                    keep.append(o)
+            open_ = np.array(keep, dtype=int)
+
+    def narrow(self, run: _Runs, tol: np.ndarray, points: int, progress,
+               max_rounds: int = 200) -> None:
+        """Bisect (``points`` interior values per round) every open bracket to ``tol``."""
+        good, bad, t_bad, failed, reason = self.good, self.bad, self.t_bad, self.failed, self.reason
+        frac = np.arange(1, points + 1) / (points + 1)
+        while True:
+            open_ = np.flatnonzero(self.bracketed & ~failed & ~self.resolved
+                                   & (np.abs(bad - good) > tol * (1 + 1e-12)))
+            if open_.size == 0:
+                break
+            if self.rounds >= max_rounds:
+                raise RuntimeError(f"critical_values: {open_.size} bracket(s) still wider than "
+                                   f"the tolerance after max_rounds = {max_rounds} rounds")
+            # (O, P) values from the bounded side
+            trial = good[open_, None] + (bad - good)[open_, None] * frac[None, :]
+            inside = (trial != good[open_, None]) & (trial != bad[open_, None])
+            stuck = ~inside.any(axis=1)
+            self.resolved[open_[stuck]] = True
+            if stuck.all():
+                break
+            open_, trial = open_[~stuck], trial[~stuck]
+            self.rounds += 1
+            st, t, why = run(np.repeat(open_, points), trial.ravel())
+            st, t, why = st.reshape(trial.shape), t.reshape(trial.shape), why.reshape(trial.shape)
+            self.evaluations += st.size
+            for row, (kk, sk) in enumerate(zip(open_, st)):
+                not_bounded = np.flatnonzero(sk != REACHED_END)
+                first = int(not_bounded[0]) if not_bounded.size else points
+                if first < points and sk[first] == FAILED:
+                    below = trial[row, first - 1] if first > 0 else good[kk]
+                    later = np.flatnonzero(sk[first + 1:] == DIVERGED)
+                    above = trial[row, first + 1 + later[0]] if later.size else bad[kk]
+                    failed[kk] = True
+                    reason[kk] = (f"{why[row, first]}: the search needs this run; the critical "
+                                  f"value lies in [{min(below, above):.10g}, "
+                                  f"{max(below, above):.10g}], on either side of it")
+                    continue
+                if first > 0:
+                    good[kk] = trial[row, first - 1]
+                if first < points:
+                    bad[kk], t_bad[kk] = trial[row, first], t[row, first]
+            if progress:
+                width = np.max(np.abs(bad - good)[open_])
+                lost = int(failed[open_].sum())
+                progress(f"t_end = {self.t_end:g}: round {self.rounds}, {open_.size} open "
+                         f"bracket(s), widest {width:.3g}"
+                         + (f", {lost} stopped by a solver failure" if lost else ""))
+
+    def bracket(self, parameter: str, run: _Runs) -> ThresholdBracket:
+        number = self.bracketed & ~self.failed
+        nan = np.where(number, 0.0, np.nan)
+        return ThresholdBracket(parameter, float(self.t_end), self.good + nan, self.bad + nan,
+                                self.bracketed.copy(), np.where(number, self.t_bad, np.nan),
+                                self.rounds, self.evaluations, self.failed.copy(),
+                                self.reason.copy(), *run.arrays())
 
 
 def converged_critical_values(system: CompiledSystem, params, parameter: str, lower, upper, x0,
@@ -336,38 +457,50 @@ def converged_critical_values(system: CompiledSystem, params, parameter: str, lo
     it never did).  A rung on which problem k is NaN (no change in the bracket, or a
     solver failure) neither converges it nor narrows its next bracket.  ``direction``
     as for :func:`critical_values`.
+
+    Each rung starts from the last (module notes): a problem that has converged is not
+    run again (its entries on later rungs are those of the rung at which it converged);
+    one with a bracket keeps its divergent end, which diverges by the longer end time
+    too, and first runs its bounded end, stepping away from the divergent end only while
+    that diverges (:meth:`_Search.expand`); one without searches its whole bracket again.
     """
     if not (0 < end_time <= max_end_time):
         raise ValueError(f"end_time = {end_time!r}: must be in (0, max_end_time = {max_end_time}]")
     if not factor > 1:
         raise ValueError(f"factor = {factor!r}: must be > 1")
+    problems = _Problems.of(system, params, parameter, lower, upper, x0, tolerance, points,
+                            direction, None)
+    k, tol = problems.k, problems.tol
     rungs: list[ThresholdBracket] = []
     t = float(end_time)
-    lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
-    tol = np.asarray(tolerance, dtype=float)
-    converged = None
-    used = None
+    converged = np.zeros(k, bool)
+    used = np.full(k, np.nan)
     while True:
-        rung = critical_values(system, params, parameter, lo, hi, x0, t, tolerance=tol,
-                               points=points, rtol=rtol, atol=atol, max_steps=max_steps,
-                               direction=direction, progress=progress)
-        if converged is None:
-            converged = np.zeros(rung.critical.shape, bool)
-            used = np.full(rung.critical.shape, np.nan)
+        run = problems.runs(system, parameter, t, rtol, atol, max_steps)
+        search = _Search(k, t)
+        if not rungs:
+            search.check_ends(run, np.arange(k), problems.lo, problems.hi)
+        else:
+            prev = rungs[-1]
+            ok = prev.bracketed & ~prev.failed
+            carry = np.flatnonzero(converged)
+            search.carry(prev, carry)
+            again = np.flatnonzero(~converged & ~ok)
+            search.check_ends(run, again, problems.lo[again], problems.hi[again])
+            warm = np.flatnonzero(~converged & ok)
+            # The end of the original bracket on the side where the motion stays bounded.
+            limit = np.where(prev.divergent_side > prev.bounded_side, problems.lo, problems.hi)
+            search.expand(run, warm, prev.bounded_side[warm], prev.divergent_side[warm],
+                          prev.t_diverged[warm], limit[warm], tol[warm])
+        search.narrow(run, tol, problems.points, progress)
+        rung = search.bracket(parameter, run)
         if rungs:
-            prev = rungs[-1].critical
-            moved = np.abs(rung.critical - prev)
+            moved = np.abs(rung.critical - rungs[-1].critical)
             now = (moved <= convergence * np.abs(rung.critical) + tol) & ~converged
             used[now] = t
             converged |= now
         rungs.append(rung)
         if converged.all() or t * factor > max_end_time * (1 + 1e-12):
             break
-        # Divergent by t implies divergent by factor·t: keep the divergent ends.
-        ok = rung.bracketed & ~rung.failed
-        bounded_end = np.where(np.asarray(rung.bounded_side) == rung.lower, lo, hi)
-        new_lo = np.where(ok, np.minimum(bounded_end, rung.divergent_side), lo)
-        new_hi = np.where(ok, np.maximum(bounded_end, rung.divergent_side), hi)
-        lo, hi = new_lo, new_hi
         t *= factor
     return ThresholdLadder(rungs, converged, used)
