@@ -107,6 +107,46 @@ def test_ladder_stops_once_the_threshold_stops_moving():
     assert lad.converged[0] and len(lad.rungs) == 2 and lad.end_time_used[0] == 2.0
 
 
+@njit
+def _saturating_rhs(x, p, out):
+    out[0] = p[0] * x[0] - x[0] * x[0] * x[0]
+
+
+#: x' = μx − x³ from x0 < √μ rises towards √μ: it crosses the bound X (by a time that
+#: grows without bound as μ ↓ X²) iff μ > X², so the critical μ at end time T falls
+#: to X² as T grows and converges.
+SATURATING = CompiledSystem(rhs=_saturating_rhs, state_names=("x",),
+                            parameter_names=("mu", "bound"), divergence=_growth_bound)
+
+
+def test_ladder_rungs_start_from_the_last_and_converged_problems_are_not_run_again():
+    bounds = np.array([0.5, 1.0, 1.5])
+    params = np.column_stack([np.zeros(3), bounds])
+    tol = 1e-6
+    lad = converged_critical_values(SATURATING, params, "mu", 0.0, 10.0, np.array([0.1]),
+                                    end_time=2.0, max_end_time=256.0, convergence=1e-4,
+                                    tolerance=tol)
+    assert lad.converged.all() and len(set(lad.end_time_used.tolist())) > 1
+    crit, lower, upper, used, _ = lad.converged_values()
+    # The warm-started bracket at its end time holds the critical value found by a
+    # search over the whole bracket at that end time, and tends to X².
+    for k in range(3):
+        alone = critical_values(SATURATING, params[k], "mu", 0.0, 10.0, np.array([0.1]), used[k],
+                                tolerance=tol)
+        assert upper[k] - lower[k] <= tol * (1 + 1e-9)
+        assert abs(crit[k] - alone.critical[0]) <= tol
+        assert bounds[k] ** 2 - tol < crit[k] < bounds[k] ** 2 * (1 + 2e-4) + tol
+    # A problem converged at an earlier end time is not run on later rungs.
+    for rung in lad.rungs:
+        late = used < rung.t_end
+        assert not np.isin(np.flatnonzero(late), rung.probe_problem).any()
+    # Once the brackets stop moving, a rung costs about one run per open problem.
+    last = lad.rungs[-1]
+    assert last.evaluations <= 3 * np.count_nonzero(used == last.t_end) + 2 * 8
+    first = lad.rungs[0]
+    assert first.evaluations >= 3 * 20
+
+
 def test_bad_bracket_is_a_clear_error():
     with pytest.raises(ValueError, match="upper"):
         critical_values(GROWTH, np.array([0.0, 10.0]), "mu", 1.0, 1.0, np.array([1.0]), 1.0,
