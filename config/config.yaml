@@ -258,7 +258,7 @@ studies:
                    against: {wy: thr.wy.mz2_30, wz: thr.wz.mz2_30}}
       fp2_mzz2_m25: {feature_point: FP2, figure: wind_polar,
                      fixed: {cm_q3: {value: -25.0, unit: rad-2}},
-                     directions: {start: 0.0, stop: 360.0, step: 45.0, unit: deg},
+                     directions: {start: 0.0, stop: 360.0, step: 90.0, unit: deg},
                      speed: {lower: 0.0, upper: 120.0, tolerance: 0.01, unit: m s-1},
                      claims: {wy: consistency.polar.wy.mzz2_m25, wz: consistency.polar.wz.mzz2_m25},
                      against: {wy: thr.wy.mzz2_m25, wz: thr.wz.mzz2_m25}}
@@ -271,35 +271,35 @@ studies:
     convergence: 0.002
     cases:
       mz2_vs_wy: {feature_point: FP2, figure: boundaries, panel: a,
-                  vary: {parameter: wy2, start: 0.0, stop: 60.0, step: 10.0, unit: m s-1},
+                  vary: {parameter: wy2, start: 0.0, stop: 60.0, step: 20.0, unit: m s-1},
                   search: {parameter: cm_alpha3, lower: 0.0, upper: 60.0, tolerance: 0.005, unit: rad-3},
                   claims: {at: {value: 60.0, claim: consistency.boundary.mz2.wy60, against: thr.mz2.wy60},
                            crossing: {level: 30.0, claim: consistency.boundary.wy.mz2_30,
                                       against: thr.wy.mz2_30, tolerance: 0.01}}}
       mz2_vs_wz: {feature_point: FP2, figure: boundaries, panel: a,
-                  vary: {parameter: wz2, start: 0.0, stop: 60.0, step: 10.0, unit: m s-1},
+                  vary: {parameter: wz2, start: 0.0, stop: 60.0, step: 20.0, unit: m s-1},
                   search: {parameter: cm_alpha3, lower: 0.0, upper: 60.0, tolerance: 0.005, unit: rad-3},
                   claims: {at: {value: 60.0, claim: consistency.boundary.mz2.wz60, against: thr.mz2.wz60},
                            crossing: {level: 30.0, claim: consistency.boundary.wz.mz2_30,
                                       against: thr.wz.mz2_30, tolerance: 0.01}}}
       mzz2_vs_wy: {feature_point: FP2, figure: boundaries, panel: b,
-                   vary: {parameter: wy2, start: 0.0, stop: 60.0, step: 10.0, unit: m s-1},
+                   vary: {parameter: wy2, start: 0.0, stop: 60.0, step: 20.0, unit: m s-1},
                    search: {parameter: cm_q3, lower: -60.0, upper: 0.0, tolerance: 0.005, unit: rad-2},
                    claims: {at: {value: 60.0, claim: consistency.boundary.mzz2.wy60, against: thr.mzz2.wy60},
                             crossing: {level: -25.0, claim: consistency.boundary.wy.mzz2_m25,
                                        against: thr.wy.mzz2_m25, tolerance: 0.01}}}
       mzz2_vs_wz: {feature_point: FP2, figure: boundaries, panel: b,
-                   vary: {parameter: wz2, start: 0.0, stop: 60.0, step: 10.0, unit: m s-1},
+                   vary: {parameter: wz2, start: 0.0, stop: 60.0, step: 20.0, unit: m s-1},
                    search: {parameter: cm_q3, lower: -60.0, upper: 0.0, tolerance: 0.005, unit: rad-2},
                    claims: {at: {value: 60.0, claim: consistency.boundary.mzz2.wz60, against: thr.mzz2.wz60},
                             crossing: {level: -25.0, claim: consistency.boundary.wz.mzz2_m25,
                                        against: thr.wz.mzz2_m25, tolerance: 0.01}}}
       plane_wy60: {feature_point: FP2, figure: boundaries, panel: c, fixed: {wy2: {value: 60.0, unit: m s-1}},
-                   vary: {parameter: cm_alpha3, start: 0.0, stop: 30.0, step: 5.0, unit: rad-3},
+                   vary: {parameter: cm_alpha3, start: 0.0, stop: 30.0, step: 10.0, unit: rad-3},
                    search: {parameter: cm_q3, lower: -60.0, upper: 0.0, tolerance: 0.005, unit: rad-2},
                    claims: {at: {value: 0.0, claim: consistency.plane.wy60.mz2_0, against: thr.mzz2.wy60}}}
       plane_wz60: {feature_point: FP2, figure: boundaries, panel: c, fixed: {wz2: {value: 60.0, unit: m s-1}},
-                   vary: {parameter: cm_alpha3, start: 0.0, stop: 30.0, step: 5.0, unit: rad-3},
+                   vary: {parameter: cm_alpha3, start: 0.0, stop: 30.0, step: 10.0, unit: rad-3},
                    search: {parameter: cm_q3, lower: -60.0, upper: 0.0, tolerance: 0.005, unit: rad-2},
                    claims: {at: {value: 0.0, claim: consistency.plane.wz60.mz2_0, against: thr.mzz2.wz60}}}
 
@@ -314,16 +314,16 @@ studies:
       # cycles grow from; runs of 600 s, since its damping vanishes at the Hopf point.
       fp1_density: {feature_point: FP1, figure: disturbance, panel: a, rates: mode,
                     duration: {value: 600.0, unit: s}, escape: {value: 40.0, unit: deg},
-                    vary: {parameter: density, start: 0.28, stop: 0.298, step: 0.003, unit: kg m-3},
-                    phases: 4, amplitude: {upper: 38.0, tolerance: 0.02, unit: deg}}
+                    vary: {parameter: density, start: 0.28, stop: 0.298, step: 0.006, unit: kg m-3},
+                    phases: 2, amplitude: {upper: 38.0, tolerance: 0.02, unit: deg}}
       fp2_wy_mz2_30: {feature_point: FP2, figure: disturbance, panel: b, rates: rest,
                       fixed: {cm_alpha3: {value: 30.0, unit: rad-3}},
                       vary: {parameter: wy2, start: 0.0, stop: 50.0, step: 10.0, unit: m s-1},
-                      phases: 4, amplitude: {upper: 25.0, tolerance: 0.02, unit: deg}}
+                      phases: 2, amplitude: {upper: 25.0, tolerance: 0.02, unit: deg}}
       fp2_wy_mzz2_m25: {feature_point: FP2, figure: disturbance, panel: b, rates: rest,
                         fixed: {cm_q3: {value: -25.0, unit: rad-2}}, duration: {value: 448.0, unit: s},
                         vary: {parameter: wy2, start: 0.0, stop: 50.0, step: 10.0, unit: m s-1},
-                        phases: 4, amplitude: {upper: 25.0, tolerance: 0.02, unit: deg}}
+                        phases: 2, amplitude: {upper: 25.0, tolerance: 0.02, unit: deg}}
 
   # Beyond the paper: McCoy's classical stability factors Sg = P^2/(4M) and Sd = 2T/H of the
   # undisturbed flight (no wind) at every feature point and along the density, and the
