@@ -168,3 +168,15 @@ def test_the_server_ends_with_the_run_that_started_it(tmp_path):
 
     _wait_for(gone, timeout=30, what="the orphaned server to exit")
     assert not os.path.exists(path)
+
+
+def test_the_preload_imports_numba_s_target_without_starting_its_thread_pool():
+    """What a child would import when it loads its first compiled driver is imported by
+    the server, which starts no thread pool (a pool does not survive a fork)."""
+    code = ("from dualspin.jobserver import preload; preload()\n"
+            "import sys\n"
+            "from numba.np.ufunc import parallel\n"
+            "print(parallel._is_initialized, 'numba.np.linalg' in sys.modules)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env=_job_env())
+    assert out.stdout.split() == ["False", "True"]

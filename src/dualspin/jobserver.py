@@ -221,6 +221,15 @@ def preload() -> None:
     for registry in (STUDY_FUNCTIONS, FIGURES, KERNELS):
         for name in registry:
             registry[name]
+    # Numba imports the implementations of its CPU target (NumPy's array math and
+    # linear algebra, which import SciPy's BLAS) when the first compiled function is
+    # compiled or loaded from its cache: half a second of every job that integrates.
+    # Importing them here starts no thread (Numba's pool starts at the first parallel
+    # call, in the child).
+    from numba.core.registry import cpu_target
+
+    cpu_target.typing_context.refresh()
+    cpu_target.target_context.refresh()
 
 
 def _import_time_environment(env: dict[str, str]) -> dict[str, str]:

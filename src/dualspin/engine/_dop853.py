@@ -662,9 +662,9 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
 
 
 def _driver_template(params, x0, order, t_end, transient, sample_time, save_time, save_order,
-                     section_direction, section_index, rtol, atol, lipschitz, max_steps, samples, saved, final_time,
-                     final_state, status, n_steps, n_rejected, cross_time, cross_state,
-                     n_crossings):
+                     section_direction, section_index, rtol, atol, lipschitz, max_steps,
+                     samples, saved, final_time, final_state, status, n_steps, n_rejected,
+                     cross_time, cross_state, n_crossings):
     """All trajectories ``order[j]`` of a chunk, in parallel over ``j``.
 
     Numba's ``prange`` hands each thread one contiguous block of ``j``; ``order``
