@@ -243,8 +243,8 @@ studies:
   # Beyond the paper: the critical wind speed against the direction phi of the wind
   # W (cos phi, sin phi) in (w_y2, w_z2), with the same end-time ladder as the threshold
   # study, and its band over the 16 sign patterns of the initial state; at 0 and 90 deg
-  # it must equal the section 4.4 thresholds (consistency rows). 45-deg steps here;
-  # config/full.yaml takes 5-deg steps.
+  # it must equal the section 4.4 thresholds (consistency rows). 45-deg steps here (90 deg
+  # for m_zz2 = -25, whose brackets need 896-s runs); config/full.yaml takes 5-deg steps.
   wind_direction:
     end_time: {value: 7.0, unit: s}
     max_end_time: {value: 896.0, unit: s}
