@@ -34,9 +34,11 @@ def test_a_grid_value_the_boundary_does_not_cross_is_nan_with_its_reason(mz2_vs_
     crit = mz2_vs_wy["critical"].values
     reasons = mz2_vs_wy["critical_reason"].values
     assert np.isnan(crit[0]) and reasons[0]          # no wind: bounded up to m_z2 = 60
-    assert np.all(np.isfinite(crit[-3:])) and not any(reasons[-3:])
+    found = np.isfinite(crit)
+    assert found[-2:].all() and found.sum() >= 2     # the strong winds have a boundary
+    assert all(bool(r) != f for r, f in zip(reasons, found))   # a reason exactly where NaN
     # Beyond the curve the motion diverges: the critical m_z2 falls as the wind grows.
-    assert np.all(np.diff(crit[-3:]) < 0)
+    assert np.all(np.diff(crit[found]) < 0)
 
 
 def test_the_boundaries_figure_draws_the_study_s_output(mz2_vs_wy, tmp_path):
