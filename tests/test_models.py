@@ -232,7 +232,8 @@ def test_the_worked_example_of_docs_runs_as_written(tmp_path, config):
     # mu = 2 ln(0.002) / 80 = -0.155, below the Hopf point by the window's length.
     predicted = 2.0 * math.log(0.001 / 0.5) / 80.0
     assert out["onset"] is not None and abs(out["onset"] - predicted) < 0.03
-    assert out["kernels"] == ["vanderpol", "vanderpol_variational"]
+    # hopf integrates with both drivers, the sequence with the first (sections and all)
+    assert out["kernels"] == ["vanderpol", "vanderpol_variational", "vanderpol"]
 
 
 def test_strict_check_fails_on_a_failed_check_that_is_not_the_paper_s():
