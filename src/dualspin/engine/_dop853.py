@@ -93,7 +93,7 @@ from pathlib import Path
 import llvmlite
 import numba
 import numpy as np
-from numba import njit, prange
+from numba import njit
 from numba.core import cgutils
 from numba.core import types as nbtypes
 from numba.core.dispatcher import Dispatcher
@@ -665,16 +665,21 @@ def _driver_template(params, x0, order, t_end, transient, sample_time, save_time
                      section_direction, section_index, rtol, atol, lipschitz, max_steps,
                      samples, saved, final_time, final_state, status, n_steps, n_rejected,
                      cross_time, cross_state, n_crossings):
-    """All trajectories ``order[j]`` of a chunk, in parallel over ``j``.
+    """The trajectories ``order[j]`` of a chunk, in turn.
 
-    Numba's ``prange`` hands each thread one contiguous block of ``j``; ``order``
-    interleaves the trajectories so that each block spans the whole chunk (costs
-    in a parameter sweep are correlated with the index).  ``lipschitz`` holds the
+    The driver runs without the GIL (``nogil``): the batch integrator calls it from
+    one thread per core, each with its own ``order`` (every ``threads``-th trajectory,
+    so that each thread's share spans the whole chunk: costs in a parameter sweep are
+    correlated with the index), and each writes only its own rows of the outputs.
+    Threads of Python instead of a ``prange`` loop: Numba's parallel transformation
+    costs a quarter of a driver's compile time and starts its thread pool in every
+    process that loads the driver, while a call of a few long trajectories gains
+    nothing from it.  ``lipschitz`` holds the
     weights of the bound on the divergence function's growth (read only by a driver
     built with ``lipschitz``).  Each trajectory has a work array of its own
     (``WORK_ROWS`` rows of ``n``), alive across its integration.
     """
-    for j in prange(order.size):
+    for j in range(order.size):
         i = order[j]
         work = np.empty((WORK_ROWS, _dimension(x0[i])))
         st, tf, na, nr, nc = _integrate_one(
@@ -911,4 +916,4 @@ def build_driver(rhs, divergence=None, sections=(), dimension=None, lipschitz=Fa
     fn = types.FunctionType(_driver_template.__code__, namespace, "_driver")
     fn.__qualname__ = f"dop853_batch_{label}_{digest}"
     fn.__doc__ = _driver_template.__doc__
-    return njit(cache=disk_cached, parallel=True)(fn), disk_cached
+    return njit(cache=disk_cached, nogil=True)(fn), disk_cached

@@ -3,7 +3,7 @@ r"""Batched, compiled, adaptive integration of many trajectories at once.
 Each of ``N`` trajectories ``x_i' = f(x_i, p_i)``, ``x_i(0) = x0_i`` — its own
 parameter vector, initial state and step-size sequence — is integrated over
 ``[0, t_end]`` [s] by the Dormand–Prince 8(5,3) method (DOP853), compiled with
-Numba and run in parallel over the trajectories.  One trajectory reproduces
+Numba and run in parallel over the trajectories, one thread per core.  One trajectory reproduces
 ``scipy.integrate.solve_ivp(method="DOP853")`` up to rounding: same tableau,
 error norm, step control, initial step and dense output.
 
@@ -94,6 +94,7 @@ import logging
 import os
 import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from numbers import Integral, Real
 from typing import Any, Callable
@@ -260,12 +261,20 @@ class BatchSolution:
 
 
 # One compiled driver per (rhs, divergence, sections, dimension, Lipschitz bound or not)
-# and process.  The lock also
-# serialises the parallel launches: Numba's default threading layer does not
-# support launches from several Python threads at once.
+# and process.  The lock also serialises integrate_batch calls from several threads of
+# the caller's: each call already uses every thread of the pool.
 _DRIVERS: dict[tuple, Any] = {}
 _WATCHED: dict[tuple, "_WatchedDriver"] = {}
 _LOCK = threading.RLock()
+_POOLS: dict[int, ThreadPoolExecutor] = {}
+
+
+def _pool(threads: int) -> ThreadPoolExecutor:
+    """The process's pool of ``threads`` threads that run the drivers (made at first use)."""
+    if threads not in _POOLS:
+        _POOLS[threads] = ThreadPoolExecutor(max_workers=threads,
+                                             thread_name_prefix="dualspin-batch")
+    return _POOLS[threads]
 
 #: What the integrator tells: at INFO, before and after a driver is compiled or loaded
 #: from the on-disk cache (what a person waiting should see; the record attribute
@@ -306,13 +315,21 @@ class _WatchedDriver:
         self.label = label
         self.disk_cached = disk_cached
 
-    def __call__(self, *args):
-        signature = tuple(typeof(a, Purpose.argument) for a in args)
+    def __call__(self, blocks, *args):
+        """Run the driver on ``args`` (``order`` left out) once per block of trajectory
+        indices in ``blocks``, the blocks side by side in threads."""
+        signature = tuple(typeof(a, Purpose.argument) for a in (*args[:2], blocks[0], *args[2:]))
         if signature not in self.dispatcher.overloads:
             self._compile(signature)
-        self.dispatcher(*args)
+        if len(blocks) == 1:
+            self.dispatcher(*args[:2], blocks[0], *args[2:])
+        else:
+            runs = [_pool(len(blocks)).submit(self.dispatcher, *args[:2], block, *args[2:])
+                    for block in blocks]
+            for run in runs:
+                run.result()
         if log.isEnabledFor(logging.DEBUG):
-            rows, t_end = args[0].shape[0], float(args[3])
+            rows, t_end = args[0].shape[0], float(args[2])
             log.debug("integrated %d trajectories over %g s", rows, t_end,
                       extra={"trajectories": rows, "trajectory_seconds": rows * t_end})
 
@@ -479,13 +496,14 @@ def integrate_batch(system: CompiledSystem, params, x0, t_end: float, *,
         for start in range(0, N, chunk_size):
             stop = min(start + chunk_size, N)
             count = stop - start
-            # Interleave so that each thread's contiguous block of the prange
-            # samples the whole chunk (sweeps are ordered by parameter, and so
-            # is their cost).
-            order = np.concatenate([np.arange(k, count, threads) for k in range(threads)])
+            # Every threads-th trajectory to each thread, so that each thread's share
+            # samples the whole chunk (sweeps are ordered by parameter, and so is
+            # their cost).
+            blocks = [np.arange(k, count, threads, dtype=np.int64)
+                      for k in range(min(threads, count))]
             rows = slice(start, stop)
             with _LOCK:
-                driver(params[rows], x0[rows], order.astype(np.int64), t_end, transient,
+                driver(blocks, params[rows], x0[rows], t_end, transient,
                        sample_time, save_sorted, save_order, section_direction,
                        section_index, rtol, atol,
                        lipschitz, max_steps, samples[rows], saved[rows], final_time[rows],
