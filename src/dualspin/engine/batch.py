@@ -147,6 +147,11 @@ class CompiledSystem:
         driver: integrating with any of them, or with none, runs that driver.  A
         section passed to :func:`integrate_batch` that is not among them has a driver
         of its own.
+    odd_parameters:
+        Optional point symmetry: ``odd_parameters(p)`` names the parameters ``R``
+        reverses in ``f(−x, R p) = −f(x, p)``, ``g(−x, R p) = g(x, p)``, or returns
+        None where ``p`` breaks the symmetry (:mod:`dualspin.engine.symmetry`).  The
+        threshold search then searches a problem and its reflection once.
     """
 
     rhs: Any
@@ -155,6 +160,7 @@ class CompiledSystem:
     divergence: Any = None
     divergence_lipschitz: Any = None
     sections: tuple = ()
+    odd_parameters: Any = None
 
     def __post_init__(self):
         # Accept lists for the names but store tuples: the system is hashable.

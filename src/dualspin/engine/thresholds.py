@@ -48,12 +48,21 @@ that moved by δ about ``2 log2(δ/τ)`` runs, against ``log2(W/τ)`` for the wh
 width W.  The last rungs are the costly ones (their runs are the longest), and there
 the brackets barely move.  A problem that has converged is not run again.
 
+Reflections
+-----------
+Where the system is point-symmetric (``CompiledSystem.odd_parameters``), a problem that
+is the reflection of another — reversed initial state, reversed odd parameters — has
+the same outcome at every value, and :func:`critical_values` searches it once
+(:mod:`dualspin.engine.symmetry`); so it does a problem given twice.  For the rocket
+this halves the 16-sign-pattern searches over a full turn of wind directions: the wind
+from φ + 180° on the pattern −s is the wind from φ on s.
+
 Every integrated run is logged (``probe_*``) with its status and stop time.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 import numba
@@ -62,6 +71,7 @@ import numpy as np
 from .batch import CompiledSystem, integrate_batch
 from .outcomes import (DEFAULT_MAX_STEPS, DIVERGED, FAILED, REACHED_END, failure_causes,
                        failure_reason)
+from .symmetry import image_sources
 
 __all__ = ["ThresholdBracket", "ThresholdLadder", "critical_values", "converged_critical_values",
            "probes_per_round"]
@@ -82,7 +92,9 @@ class ThresholdBracket:
     ``probe_problem``, ``probe_value``, ``probe_status`` and ``probe_time`` log every
     run integrated, the checked ends first: its problem, parameter value, status
     (:mod:`dualspin.engine.outcomes` codes) and stop time [s] (NaN where it reached
-    ``t_end``).
+    ``t_end``).  A problem that is the reflection of another under the system's point
+    symmetry, or a copy of it, is not run: ``searched_as`` names the one that was, whose
+    entries it shares.
     """
 
     parameter: str
@@ -99,6 +111,9 @@ class ThresholdBracket:
     probe_value: np.ndarray
     probe_status: np.ndarray
     probe_time: np.ndarray    # [time units]
+    #: (K,) the problem whose search gave problem k's entries: k itself, or the problem
+    #: of which k is the reflection or a copy (:mod:`dualspin.engine.symmetry`).
+    searched_as: np.ndarray | None = None
 
     @property
     def lower(self) -> np.ndarray:
@@ -229,11 +244,32 @@ def critical_values(system: CompiledSystem, params, parameter: str, lower, upper
     """
     problems = _Problems.of(system, params, parameter, lower, upper, x0, tolerance, points,
                             direction, state_direction)
-    run = problems.runs(system, parameter, t_end, rtol, atol, max_steps)
-    search = _Search(problems.k, t_end)
-    search.check_ends(run, np.arange(problems.k), problems.lo, problems.hi)
-    search.narrow(run, problems.tol, problems.points, progress, max_rounds)
-    return search.bracket(parameter, run)
+    source = image_sources(system, problems.params, problems.x0, problems.lo, problems.hi,
+                           problems.tol, index=problems.index, direction=problems.direction,
+                           state_direction=problems.state_direction)
+    searched = np.flatnonzero(source == np.arange(problems.k))
+    if progress and searched.size < problems.k:
+        progress(f"{problems.k - searched.size} of {problems.k} problems are reflections or "
+                 "copies of others (point symmetry): searched once")
+    sub = problems.subset(searched, None if points is not None else probes_per_round(
+        searched.size))
+    run = sub.runs(system, parameter, t_end, rtol, atol, max_steps)
+    search = _Search(sub.k, t_end)
+    search.check_ends(run, np.arange(sub.k), sub.lo, sub.hi)
+    search.narrow(run, sub.tol, sub.points, progress, max_rounds)
+    return _spread(search.bracket(parameter, run), searched, source)
+
+
+def _spread(found: ThresholdBracket, searched: np.ndarray, source: np.ndarray
+            ) -> ThresholdBracket:
+    """The brackets of all K problems from those of the ``searched`` ones: problem k
+    takes the entries of ``source[k]`` (itself where it was searched)."""
+    at = np.searchsorted(searched, source)
+    per_problem = {name: getattr(found, name)[at] for name in
+                   ("bounded_side", "divergent_side", "bracketed", "t_diverged", "failed",
+                    "reason")}
+    return replace(found, **per_problem, probe_problem=searched[found.probe_problem],
+                   searched_as=source.copy())
 
 
 @dataclass
@@ -291,6 +327,15 @@ class _Problems:
             if not np.all(np.isfinite(state_direction)) or not np.any(state_direction, axis=1).all():
                 raise ValueError("state_direction must be finite and non-zero for every problem")
         return cls(k, index, params, x0, lo, hi, tol, points, direction, state_direction)
+
+    def subset(self, rows: np.ndarray, points: int | None = None) -> _Problems:
+        """Problems ``rows`` only (``points`` per round, by default unchanged)."""
+        def pick(a):
+            return None if a is None else a[rows]
+        return _Problems(rows.size, self.index, self.params[rows], self.x0[rows],
+                         self.lo[rows], self.hi[rows], self.tol[rows],
+                         self.points if points is None else points, pick(self.direction),
+                         pick(self.state_direction))
 
 
 class _Search:

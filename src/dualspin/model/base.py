@@ -31,7 +31,12 @@ What a model carries
   the rocket without wind), a first guess of the equilibrium, and closed forms of its
   bifurcations where the mathematics gives them (``closed_forms``: ``"hopf"``, the
   Hopf value of a parameter at the others of ``p``, ``f(p, name)``; optionally
-  ``"hopf_frequency"`` and ``"first_lyapunov"`` there, alike).
+  ``"hopf_frequency"`` and ``"first_lyapunov"`` there, alike);
+* optionally its point symmetry: ``odd_parameters(v)`` of a packed parameter vector
+  ``v`` names the parameters that reverse with the state, ``f(−x, R v) = −f(x, v)``
+  with ``R`` negating them and the divergence function even, or returns None where
+  ``v`` breaks the symmetry (the rocket: the transverse wind, while its canards are
+  undeflected); the threshold search then runs a problem and its reflection once.
 
 Units and display
 -----------------
@@ -112,6 +117,7 @@ class Model:
     baseline: Callable[[Any], Any] | None = None
     equilibrium_guess: Callable[[Any], np.ndarray] | None = None
     closed_forms: Mapping[str, Callable[[Any, str], float]] = field(default_factory=dict)
+    odd_parameters: Callable[[np.ndarray], tuple[str, ...] | None] | None = None
 
     def __post_init__(self):
         for key in ("parameters", "sections", "observables", "closed_forms"):

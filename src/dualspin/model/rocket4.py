@@ -68,6 +68,19 @@ def _divergence(x, bound: float) -> float:
     return float(total_angle_of_attack(x[0], x[1])) - bound
 
 
+_CANARDS = tuple(PARAMETER_NAMES.index(name) for name in ("canard_force", "canard_moment"))
+_AXIAL = PARAMETER_NAMES.index("lift_wind_axial")
+
+
+def _odd_parameters(v) -> tuple[str, ...] | None:
+    """The parameters that reverse with the state at the packed vector ``v`` (module
+    notes): the transverse wind, or None where the canards or the lift-wind variant
+    break the symmetry."""
+    if v[_AXIAL] == 0.0 or any(v[k] != 0.0 for k in _CANARDS):
+        return None
+    return ("wy2", "wz2")
+
+
 def _calm(p: RocketParameters) -> RocketParameters:
     return p.replace(wx2=0.0, wy2=0.0, wz2=0.0)
 
@@ -94,4 +107,4 @@ def rocket4_model() -> Model:
             "air_relative_aoa": (air_relative_angle_of_attack,
                                  "angle between the axis and the air-relative velocity", "rad"),
         },
-        bounded_states=("delta1", "delta2"), baseline=_calm)
+        bounded_states=("delta1", "delta2"), baseline=_calm, odd_parameters=_odd_parameters)

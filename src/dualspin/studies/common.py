@@ -73,13 +73,15 @@ def model_compiled_system(model: Model) -> CompiledSystem:
     (last); the Lipschitz weights of the divergence function let the integrator skip
     evaluating it far from the bound (:mod:`dualspin.model.rocket4` derives the rocket's).
     It carries the model's Poincaré sections, so that its trajectories and all its
-    sections run one compiled driver.
+    sections run one compiled driver, and its point symmetry, with which the threshold
+    search runs a problem and its reflection once.
     """
     return CompiledSystem(rhs=model.rhs_compiled, state_names=model.state_names,
                           parameter_names=model.vector_names,
                           divergence=model.divergence_compiled,
                           divergence_lipschitz=model.divergence_lipschitz,
-                          sections=tuple(model.sections.values()))
+                          sections=tuple(model.sections.values()),
+                          odd_parameters=model.odd_parameters)
 
 
 def model_system(model: Model, divergence_bound: float) -> System:
