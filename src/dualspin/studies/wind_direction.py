@@ -9,7 +9,11 @@ parameter space (:func:`dualspin.engine.thresholds.critical_values` with a
 The end time starts at the study's ``end_time`` and doubles until each direction's
 threshold moves by less than ``convergence`` (relative), as in the threshold study;
 each direction keeps the value of the rung at which it converged.  At that end time
-the search is repeated from the 16 sign patterns of the initial state (the band).
+the search is repeated from the 16 sign patterns of the initial state (the band); where
+the direction opposite is on the grid too, at the longer of the two end times, so that
+under the rocket's point symmetry (a half roll reverses the state and the wind) the
+searches of one are the reflections of the other's and run once
+(:mod:`dualspin.engine.symmetry`).
 
 The case's ``fixed`` block sets the cubic coefficients (m_z2 = 30, or m_zz2 = −25); its
 wind, if any, is replaced by the direction's.
@@ -100,6 +104,25 @@ def _directions(spec: dict) -> np.ndarray:
     return grid
 
 
+def _band_end_times(model, base: np.ndarray, phi: np.ndarray, used: np.ndarray) -> np.ndarray:
+    """The end time of each direction's 16-pattern searches: its own converged end time,
+    or, where the model is point-symmetric in the wind (a half roll reverses the state
+    and the wind) and the opposite direction is on the grid, the longer of the two.
+    The opposite direction's searches are then the reflections of these (the pattern −s
+    at φ + 180° is the pattern s at φ) and are not run again; a longer end time only
+    brings the critical values closer to their limit (a run divergent by t is divergent
+    by 2t)."""
+    odd = model.odd_parameters(base) if model.odd_parameters is not None else None
+    times = used.copy()
+    if not odd or not {"wy2", "wz2"} <= set(odd):
+        return times
+    for i, angle in enumerate(phi):
+        opposite = np.flatnonzero(np.isclose((phi - angle) % 360.0, 180.0))
+        if opposite.size:
+            times[i] = max(used[i], used[opposite[0]])
+    return times
+
+
 def wind_direction_study(slice_: dict, progress=None) -> xr.Dataset:
     """Run one polar-threshold case of the configuration slice."""
     settings, spec = slice_["study"]["settings"], slice_["study"]["spec"]
@@ -130,12 +153,13 @@ def wind_direction_study(slice_: dict, progress=None) -> xr.Dataset:
 
     signs, patterns = sign_combinations(x0)
     by_sign = np.full((phi.size, len(patterns)), np.nan)
-    for t in sorted(set(used.tolist())):
-        rows = np.flatnonzero(used == t)
+    band_time = _band_end_times(model, base, phi, used)
+    for t in sorted(set(band_time.tolist())):
+        rows = np.flatnonzero(band_time == t)
         spread = critical_values(system, np.repeat(base[None], rows.size * len(patterns), 0),
                                  "wind speed", sp["lower"], sp["upper"],
                                  np.tile(signs, (rows.size, 1)), t, tolerance=sp["tolerance"],
-                                 max_steps=max_steps,
+                                 max_steps=max_steps, progress=log,
                                  direction=np.repeat(direction[rows], len(patterns), 0))
         by_sign[rows] = spread.critical.reshape(rows.size, len(patterns))
     if progress:
@@ -150,6 +174,8 @@ def wind_direction_study(slice_: dict, progress=None) -> xr.Dataset:
             "critical_upper": ("direction", upper, attrs("upper end of the bracket", "m s-1")),
             "end_time": ("direction", used, attrs("end time at which the bracket converged",
                                                   "s")),
+            "band_end_time": ("direction", band_time,
+                              attrs("end time of the searches over the sign patterns", "s")),
             "critical_by_sign": (("direction", "sign"), by_sign,
                                  attrs("critical wind speed for each sign pattern of the "
                                        "initial state", "m s-1")),
