@@ -118,6 +118,34 @@ def test_without_a_reachable_server_the_command_runs_itself(tmp_path):
     assert (tmp_path / "own.nc").is_file()
 
 
+def test_a_command_started_while_the_server_imports_waits_for_it(tmp_path):
+    """The first jobs of a run start while the server is still importing: they are
+    served by it once it listens, instead of importing in processes of their own."""
+    log = tmp_path / "server.log"
+    before = os.environ.get(jobserver.SOCKET_ENV)
+    process = jobserver.start(log)
+    try:
+        assert not os.path.exists(os.environ[jobserver.SOCKET_ENV])   # still importing
+        proc = _eigenvalues(tmp_path / "early.nc", _job_env())
+        assert proc.returncode == 0, proc.stderr
+        assert re.search(r"process \d+: dualspin run eigenvalues fp2_wy40 ", log.read_text())
+    finally:
+        jobserver.stop(process)
+        if before is not None:
+            os.environ[jobserver.SOCKET_ENV] = before
+
+
+def test_a_server_that_is_gone_is_not_waited_for(tmp_path):
+    gone = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True).stdout.strip()
+    (tmp_path / jobserver.PID_FILE).write_text(gone)
+    env = dict(_alone(), **{jobserver.SOCKET_ENV: str(tmp_path / "server.sock")})
+    start = time.monotonic()
+    proc = _eigenvalues(tmp_path / "own.nc", env)
+    assert proc.returncode == 0, proc.stderr
+    assert time.monotonic() - start < jobserver.STARTUP_WAIT
+
+
 def test_sigterm_to_the_command_stops_its_job_without_output(server, tmp_path):
     _, _, log = server
     config = yaml.safe_load(TINY.read_text())

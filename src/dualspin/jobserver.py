@@ -36,8 +36,11 @@ What makes the fork safe and the result the same as a fresh process:
   process is gone, or after :data:`IDLE_SECONDS` without a request; its children then
   receive SIGTERM.
 
-Without the variable, or when the server cannot be reached, declines or is still
-importing, the command runs in its own process as before.  ``python -m
+A command started while the server is still importing waits for it (at most
+:data:`STARTUP_WAIT`): the first jobs of a run would otherwise import in their own
+processes, as long as the server does and on the same cores.  Without the variable, or
+when the server cannot be reached, is gone or declines, the command runs in its own
+process as before.  ``python -m
 dualspin.jobserver --socket PATH`` runs a server by hand.
 """
 
@@ -83,6 +86,12 @@ IDLE_SECONDS = 3600.0
 #: How long a command waits for the server to accept and answer its request [s].
 CONNECT_TIMEOUT = 5.0
 
+#: How long a command waits for a server that is still importing [s].
+STARTUP_WAIT = 30.0
+
+#: The file beside the socket that holds the server's process id (written by :func:`start`).
+PID_FILE = "server.pid"
+
 # Largest request accepted [bytes]: arguments, working directory and environment.
 _MAX_REQUEST = 1 << 22
 _HEADER = struct.Struct("!I")
@@ -102,10 +111,10 @@ def delegate(argv: list[str]) -> int | None:
     path = os.environ.get(SOCKET_ENV)
     if not path:
         return None
-    sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    sock = _connect(path)
+    if sock is None:
+        return None
     try:
-        sock.settimeout(CONNECT_TIMEOUT)
-        sock.connect(path)
         mask = os.umask(0o022)
         os.umask(mask)
         request = json.dumps({"argv": list(argv), "cwd": os.getcwd(), "env": dict(os.environ),
@@ -143,6 +152,46 @@ def delegate(argv: list[str]) -> int | None:
         return 1
 
 
+def _connect(path: str) -> socket.socket | None:
+    """A socket connected to the server at ``path``, or None where there is none.
+
+    A server that :func:`start` started and that is still importing (its process alive,
+    its socket not yet listening) is waited for, at most :data:`STARTUP_WAIT` seconds:
+    importing in this process instead would take as long and compete with the server
+    for the cores.
+    """
+    deadline = time.monotonic() + STARTUP_WAIT
+    while True:
+        sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        sock.settimeout(CONNECT_TIMEOUT)
+        try:
+            sock.connect(path)
+            return sock
+        except (FileNotFoundError, ConnectionRefusedError):
+            sock.close()
+            if time.monotonic() > deadline or not _starting(path):
+                return None
+            time.sleep(0.02)
+        except OSError:
+            sock.close()
+            return None
+
+
+def _starting(path: str) -> bool:
+    """Whether the server :func:`start` started for the socket ``path`` is still running
+    (its process id in :data:`PID_FILE` beside the socket, not a zombie)."""
+    try:
+        pid = int(Path(path).with_name(PID_FILE).read_text())
+        os.kill(pid, 0)
+    except (OSError, ValueError):
+        return False
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return True
+    return state != "Z"
+
+
 def _package_dir() -> str:
     return str(Path(__file__).resolve().parent)
 
@@ -159,7 +208,8 @@ def start(log_path: str | os.PathLike | None = None):
     job once, through its command, and not a second time directly.  The
     jobs this process starts afterwards inherit the variable.  Returns at once: the
     server imports for a second or two before it listens, and the commands started
-    meanwhile run in their own processes.
+    meanwhile wait for it (:data:`STARTUP_WAIT`); its process id is in :data:`PID_FILE`
+    beside the socket, by which they tell a server importing from one that is gone.
     """
     import subprocess
     import tempfile
@@ -178,6 +228,7 @@ def start(log_path: str | os.PathLike | None = None):
     finally:
         if log_path:
             out.close()
+    Path(directory, PID_FILE).write_text(str(process.pid))
     os.environ[SOCKET_ENV] = path
     return process
 
@@ -198,9 +249,10 @@ def stop(process, timeout: float = 10.0) -> None:
             process.kill()
             process.wait()
     if path:
-        for leftover in (path, os.path.dirname(path)):
+        pid_file = os.path.join(os.path.dirname(path), PID_FILE)
+        for leftover in (path, pid_file, os.path.dirname(path)):
             try:
-                os.rmdir(leftover) if leftover != path else os.unlink(leftover)
+                os.unlink(leftover) if leftover != os.path.dirname(path) else os.rmdir(leftover)
             except OSError:
                 pass
 
@@ -342,8 +394,8 @@ def serve(path: str, parent: int | None = None, idle: float = IDLE_SECONDS,
     old_wakeup = signal.set_wakeup_fd(wake_w)
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     listener.bind(path + ".tmp")
-    os.replace(path + ".tmp", path)        # commands see the socket only once it listens
     listener.listen(64)
+    os.replace(path + ".tmp", path)        # commands see the socket only once it listens
     _say(f"listening on {path} (imports took {time.process_time():.1f} s of CPU)")
     children: dict[int, tuple[socket.socket, float, str]] = {}
     last = time.monotonic()
