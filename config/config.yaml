@@ -244,7 +244,8 @@ studies:
   # W (cos phi, sin phi) in (w_y2, w_z2), with the same end-time ladder as the threshold
   # study, and its band over the 16 sign patterns of the initial state; at 0 and 90 deg
   # it must equal the section 4.4 thresholds (consistency rows). 45-deg steps here (90 deg
-  # for m_zz2 = -25, whose brackets need 896-s runs); config/full.yaml takes 5-deg steps.
+  # for m_zz2 = -25, whose brackets need 896-s runs) and the band to 0.1 m/s; config/full.yaml
+  # takes 5-deg steps and the band to the curve's 0.01 m/s.
   wind_direction:
     end_time: {value: 7.0, unit: s}
     max_end_time: {value: 896.0, unit: s}
@@ -253,13 +254,13 @@ studies:
       fp2_mz2_30: {feature_point: FP2, figure: wind_polar,
                    fixed: {cm_alpha3: {value: 30.0, unit: rad-3}},
                    directions: {start: 0.0, stop: 360.0, step: 45.0, unit: deg},
-                   speed: {lower: 0.0, upper: 120.0, tolerance: 0.01, unit: m s-1},
+                   speed: {lower: 0.0, upper: 120.0, tolerance: 0.01, band_tolerance: 0.1, unit: m s-1},
                    claims: {wy: consistency.polar.wy.mz2_30, wz: consistency.polar.wz.mz2_30},
                    against: {wy: thr.wy.mz2_30, wz: thr.wz.mz2_30}}
       fp2_mzz2_m25: {feature_point: FP2, figure: wind_polar,
                      fixed: {cm_q3: {value: -25.0, unit: rad-2}},
                      directions: {start: 0.0, stop: 360.0, step: 90.0, unit: deg},
-                     speed: {lower: 0.0, upper: 120.0, tolerance: 0.01, unit: m s-1},
+                     speed: {lower: 0.0, upper: 120.0, tolerance: 0.01, band_tolerance: 0.1, unit: m s-1},
                      claims: {wy: consistency.polar.wy.mzz2_m25, wz: consistency.polar.wz.mzz2_m25},
                      against: {wy: thr.wy.mzz2_m25, wz: thr.wz.mzz2_m25}}
 

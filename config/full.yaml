@@ -6,8 +6,10 @@
 studies:
   wind_direction:
     cases:
-      fp2_mz2_30: {directions: {start: 0.0, stop: 360.0, step: 5.0, unit: deg}}
-      fp2_mzz2_m25: {directions: {start: 0.0, stop: 360.0, step: 5.0, unit: deg}}
+      fp2_mz2_30: {directions: {start: 0.0, stop: 360.0, step: 5.0, unit: deg},
+                   speed: {lower: 0.0, upper: 120.0, tolerance: 0.01, band_tolerance: 0.01, unit: m s-1}}
+      fp2_mzz2_m25: {directions: {start: 0.0, stop: 360.0, step: 5.0, unit: deg},
+                     speed: {lower: 0.0, upper: 120.0, tolerance: 0.01, band_tolerance: 0.01, unit: m s-1}}
   stability_factors:
     cases:
       fp1_density: {sweep: {parameter: density, start: 1.2, stop: 0.1, step: 0.002, unit: kg m-3}}

@@ -15,6 +15,8 @@ under the rocket's point symmetry (a half roll reverses the state and the wind) 
 searches of one are the reflections of the other's and run once
 (:mod:`dualspin.engine.symmetry`).
 
+The band's brackets close to ``speed.band_tolerance`` (by default ``speed.tolerance``):
+it is drawn, not compared, and a tenth of a metre per second is finer than its width.
 The case's ``fixed`` block sets the cubic coefficients (m_z2 = 30, or m_zz2 = −25); its
 wind, if any, is replaced by the direction's.
 
@@ -74,6 +76,7 @@ STUDY_DECLARATION = {
                     "properties": {"lower": {"type": "number", "minimum": 0},
                                    "upper": {"type": "number", "exclusiveMinimum": 0},
                                    "tolerance": {"type": "number", "exclusiveMinimum": 0},
+                                   "band_tolerance": {"type": "number", "exclusiveMinimum": 0},
                                    "unit": {"const": "m s-1"}},
                 },
                 "claims": {
@@ -154,11 +157,12 @@ def wind_direction_study(slice_: dict, progress=None) -> xr.Dataset:
     signs, patterns = sign_combinations(x0)
     by_sign = np.full((phi.size, len(patterns)), np.nan)
     band_time = _band_end_times(model, base, phi, used)
+    band_tol = sp.get("band_tolerance", sp["tolerance"])
     for t in sorted(set(band_time.tolist())):
         rows = np.flatnonzero(band_time == t)
         spread = critical_values(system, np.repeat(base[None], rows.size * len(patterns), 0),
                                  "wind speed", sp["lower"], sp["upper"],
-                                 np.tile(signs, (rows.size, 1)), t, tolerance=sp["tolerance"],
+                                 np.tile(signs, (rows.size, 1)), t, tolerance=band_tol,
                                  max_steps=max_steps, progress=log,
                                  direction=np.repeat(direction[rows], len(patterns), 0))
         by_sign[rows] = spread.critical.reshape(rows.size, len(patterns))
@@ -196,7 +200,8 @@ def wind_direction_study(slice_: dict, progress=None) -> xr.Dataset:
         },
         attrs={"feature_point": spec["feature_point"], "case": case,
                "figure": spec.get("figure", ""), "initial_state": str(x0.tolist()),
-               "tolerance_m_s-1": sp["tolerance"], "convergence": settings["convergence"],
+               "tolerance_m_s-1": sp["tolerance"], "band_tolerance_m_s-1": band_tol,
+               "convergence": settings["convergence"],
                "max_steps": max_steps, "cm_alpha3": calm.cm_alpha3, "cm_q3": calm.cm_q3})
     claims = ClaimSet()
     for axis, claim in spec.get("claims", {}).items():
