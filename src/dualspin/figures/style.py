@@ -63,8 +63,6 @@ RC = {
     "ytick.right": True,
     "xtick.major.width": 0.6,
     "ytick.major.width": 0.6,
-    "savefig.bbox": "tight",
-    "savefig.pad_inches": 0.03,
     "svg.fonttype": "path",
 }
 
@@ -97,7 +95,10 @@ def save(fig: Figure, out_base: str | os.PathLike) -> None:
 
     The layout is computed once, for the PNG, and the SVG keeps it: both files show
     the same layout, and the second save does not lay the figure out again (a third
-    of a figure job's time).  Parent directories are created; a failed write leaves
+    of a figure job's time).  Both are the figure's canvas as it is: constrained layout
+    keeps every artist inside it (a legend below the axes as a figure legend
+    ``"outside lower center"``), so no tight bounding box, which costs a further draw
+    per file, is needed.  Parent directories are created; a failed write leaves
     any earlier file in place.
     """
     base = os.fspath(out_base)

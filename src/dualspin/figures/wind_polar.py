@@ -86,6 +86,7 @@ def wind_polar(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None:
         ax.set_xticklabels(["0° (+w_y2)", "90° (+w_z2)", "180°", "270°"])
         ax.set_title(f"critical wind speed [{unit}]; band: 16 initial-state sign patterns",
                      fontsize="small")
-        ax.legend(loc="lower center", bbox_to_anchor=(0.5, -0.22), fontsize="small",
-                  frameon=False, ncol=2)
+        # A figure legend "outside": the layout makes room for it below the polar axes.
+        fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center",
+                   fontsize="small", frameon=False, ncols=2)
         style.save(fig, out_base)
