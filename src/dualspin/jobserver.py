@@ -56,7 +56,7 @@ import sys
 import time
 from pathlib import Path
 
-__all__ = ["SOCKET_ENV", "delegate", "start", "stop", "serve", "preload"]
+__all__ = ["SOCKET_ENV", "delegate", "start", "spawn", "publish", "stop", "serve", "preload"]
 
 #: The environment variable that names the server's socket.
 SOCKET_ENV = "DUALSPIN_JOB_SERVER"
@@ -200,13 +200,29 @@ def _package_dir() -> str:
 
 
 def start(log_path: str | os.PathLike | None = None):
-    """Start a server for this process's workflow run and name it in :data:`SOCKET_ENV`.
+    """Start a server (:func:`spawn`) and name it in :data:`SOCKET_ENV` (:func:`publish`),
+    so that the jobs this process starts afterwards use it; returns the process."""
+    process, path = spawn(log_path)
+    publish(path)
+    return process
 
-    The server's socket is in a new private directory under the system's temporary
+
+def publish(path: str) -> None:
+    """Name the server listening (or about to) at ``path`` in :data:`SOCKET_ENV`."""
+    os.environ[SOCKET_ENV] = path
+
+
+def spawn(log_path: str | os.PathLike | None = None):
+    """Start a server for this process's workflow run: ``(process, socket path)``.
+
+    Nothing uses it until :func:`publish` names it in :data:`SOCKET_ENV`: the workflow
+    spawns it while Snakemake is still reading the workflow (its imports then overlap
+    with the building of the DAG) and publishes it once the run turns out to execute its
+    jobs on this machine.  The server's socket is in a new private directory under the system's temporary
     directory; ``log_path`` (default: none) receives the server's own messages.  The
     server runs in a session of its own, so that a Ctrl-C at the terminal reaches each
     job once, through its command, and not a second time directly.  The
-    jobs this process starts afterwards inherit the variable.  Returns at once: the
+    jobs this process starts after :func:`publish` inherit the variable.  Returns at once: the
     server imports for a second or two before it listens, and the commands started
     meanwhile wait for it (:data:`STARTUP_WAIT`); its process id is in :data:`PID_FILE`
     beside the socket, by which they tell a server importing from one that is gone.
@@ -229,16 +245,17 @@ def start(log_path: str | os.PathLike | None = None):
         if log_path:
             out.close()
     Path(directory, PID_FILE).write_text(str(process.pid))
-    os.environ[SOCKET_ENV] = path
-    return process
+    return process, path
 
 
-def stop(process, timeout: float = 10.0) -> None:
-    """Stop the server (the :class:`subprocess.Popen`) that :func:`start` returned and
-    forget its variable."""
+def stop(process, timeout: float = 10.0, path: str | None = None) -> None:
+    """Stop the server (the :class:`subprocess.Popen`) that :func:`start` or :func:`spawn`
+    returned, remove its socket (``path``, by default the one :data:`SOCKET_ENV` names)
+    and forget the variable."""
     import subprocess
 
-    path = os.environ.pop(SOCKET_ENV, None)
+    named = os.environ.pop(SOCKET_ENV, None)
+    path = path or named
     if process is None:
         return
     if process.poll() is None:

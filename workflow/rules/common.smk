@@ -4,8 +4,70 @@
 import copy
 import json
 import os
+import sys
 from functools import lru_cache
 from pathlib import Path
+
+from dualspin import jobserver as dualspin_jobserver
+
+# -- the job server ---------------------------------------------------------------------
+# A run on this machine starts a dualspin.jobserver for its jobs: each `dualspin` command
+# then runs in a forked copy of one process that has imported the package once, instead
+# of importing xarray, SciPy, Numba and Matplotlib itself (about 0.8 s of CPU per job).
+# Every job is still its own process with its own output, log and exit status. Not with
+# a cluster executor (the jobs run elsewhere), nor with DUALSPIN_NO_JOB_SERVER=1 set.
+#
+# The server is spawned while Snakemake reads the workflow, once the configuration is
+# valid (its two seconds of imports then overlap with the building of the DAG) and named to the jobs in `onstart`, once the
+# run turns out to execute them here; otherwise it is stopped there. A command that only
+# reads the workflow (a dry run, a listing, lint) spawns none.
+JOB_SERVER_LOG = "results/logs/jobserver.log"
+_READ_ONLY = set(
+    "-n --dry-run --dryrun --lint --list -l --list-rules --list-target-rules --dag "
+    "--rulegraph --filegraph --summary -S --detailed-summary -D --unlock "
+    "--cleanup-metadata --list-changes --lc --list-input-changes --li "
+    "--list-code-changes --lp --list-params-changes --print-compilation "
+    "--containerize --report".split()
+)
+_job_server = []  # (process, socket path)
+
+
+def _job_server_wanted():
+    return not os.environ.get("DUALSPIN_NO_JOB_SERVER")
+
+
+def _only_reads():
+    return any(
+        arg.split("=")[0] in _READ_ONLY
+        or (
+            arg.startswith("-")
+            and not arg.startswith("--")
+            and "n" in arg[1:]
+            and arg[1:].isalpha()
+        )
+        for arg in sys.argv[1:]
+    )
+
+
+def spawn_job_server():
+    if _job_server_wanted() and not _job_server:
+        Path(JOB_SERVER_LOG).parent.mkdir(parents=True, exist_ok=True)
+        _job_server.append(dualspin_jobserver.spawn(JOB_SERVER_LOG))
+
+
+def start_job_server():
+    if workflow.local_exec and _job_server_wanted():
+        spawn_job_server()
+        dualspin_jobserver.publish(_job_server[0][1])
+    else:
+        stop_job_server()
+
+
+def stop_job_server():
+    while _job_server:
+        process, path = _job_server.pop()
+        dualspin_jobserver.stop(process, path=path)
+
 
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import update_config
@@ -13,7 +75,6 @@ from snakemake.utils import update_config
 from dualspin import case_inputs as dualspin_case_inputs
 from dualspin import config as dualspin_config
 from dualspin import cost as dualspin_cost
-from dualspin import jobserver as dualspin_jobserver
 from dualspin.figures import FIGURES
 from dualspin.figures.catalog import figure_catalog
 from dualspin.io import atomic_path, code_version
@@ -61,6 +122,9 @@ def run_config():
 _run_config = run_config()
 config.clear()
 config.update(_run_config)
+# The configuration is valid: spawn the job server (above) while the rest is read.
+if not _only_reads():
+    spawn_job_server()
 
 
 def cases(study):
@@ -268,27 +332,6 @@ def final_outputs():
         out += multiext(f"reports/figures/{name}", ".png", ".svg")
     out.append("reports/report.html")
     return out
-
-
-# -- the job server ---------------------------------------------------------------------
-# A run on this machine starts a dualspin.jobserver for its jobs: each `dualspin` command
-# then runs in a forked copy of one process that has imported the package once, instead
-# of importing xarray, SciPy, Numba and Matplotlib itself (about 0.8 s of CPU per job).
-# Every job is still its own process with its own output, log and exit status. Not with
-# a cluster executor (the jobs run elsewhere), nor with DUALSPIN_NO_JOB_SERVER=1 set.
-JOB_SERVER_LOG = "results/logs/jobserver.log"
-_job_server = []
-
-
-def start_job_server():
-    if workflow.local_exec and not os.environ.get("DUALSPIN_NO_JOB_SERVER"):
-        Path(JOB_SERVER_LOG).parent.mkdir(parents=True, exist_ok=True)
-        _job_server.append(dualspin_jobserver.start(JOB_SERVER_LOG))
-
-
-def stop_job_server():
-    while _job_server:
-        dualspin_jobserver.stop(_job_server.pop())
 
 
 onstart:
