@@ -387,8 +387,8 @@ def test_the_tableau_is_scipys_to_the_last_bit():
     from dualspin.engine import _dop853_tableau as tableau
 
     arrays = {"A": np.zeros((16, 16)), "B": np.zeros(12), "E5_": np.zeros(13),
-              "E3_": np.zeros(13), "D": np.zeros((4, 16))}
-    pattern = re.compile(r"(A|B|E5_|E3_|D)(\d+)(?:_(\d+))?")
+              "E3_": np.zeros(13), "D": np.zeros((4, 16)), "C": np.zeros(16)}
+    pattern = re.compile(r"(A|B|E5_|E3_|D|C)(\d+)(?:_(\d+))?")
     floats = {name: value for name, value in vars(tableau).items() if isinstance(value, float)}
     for name, value in floats.items():
         prefix, first, second = pattern.fullmatch(name).groups()
@@ -399,8 +399,9 @@ def test_the_tableau_is_scipys_to_the_last_bit():
         else:
             arrays[prefix][int(first) - 1] = value
     arrays["A"][12, :12] = arrays["B"]          # row 13 of SciPy's tableau is b
+    arrays["C"][12] = 1.0                       # stage 13 is f(y_{n+1}), at t + h
     expected = {"A": scipy_tableau.A, "B": scipy_tableau.B, "E5_": scipy_tableau.E5,
-                "E3_": scipy_tableau.E3, "D": scipy_tableau.D}
+                "E3_": scipy_tableau.E3, "D": scipy_tableau.D, "C": scipy_tableau.C}
     for key, ours in arrays.items():
         theirs = np.asarray(expected[key], dtype=np.float64)
         assert ours.shape == theirs.shape, key

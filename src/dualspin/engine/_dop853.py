@@ -72,6 +72,16 @@ Per-step event handling (all on the dense output of the accepted step
 * a sign change of the section function ``s(x, p)`` between the ends of the step
   (in the requested direction) is located in the same way.
 
+Right-hand sides that depend on time
+------------------------------------
+A system is autonomous by default, ``x' = f(x, p)``.  A driver built with
+``time_dependent`` integrates ``x' = f(t, x, p)`` instead: the templates call the
+right-hand side through ``_rhs_at(t, x, p, out)``, bound to one of two adapters, and
+evaluate stage ``s`` at ``t + c_s h`` (the nodes ``C{s}`` of the tableau; the three
+stages of the dense output likewise).  For an autonomous system the adapter drops the
+time, whose arithmetic is then dead code: its driver computes what it computed before,
+bit for bit.  Time starts at 0 in every run.
+
 Sections
 --------
 A driver carries up to :data:`MAX_SECTIONS` section functions ``s_0 … s_3``, and the
@@ -135,6 +145,7 @@ _HAS_SEC = False          # the driver carries at least one section
 _HAS_LIPSCHITZ = False
 _N = 0        # the dimension n of the system; 0: read from the state at run time
 # ... and to the compiled copies of the templates, which call each other by these names.
+_rhs_at = None            # f at (t, x): one of the two adapters above
 _dimension = _dense_eval = _below_bound = _step = _dense = _initial_step = None
 _section_value = _event_value = _locate = _integrate_one = None
 
@@ -198,6 +209,17 @@ def _copy(src, dst):
 
 
 # -- templates calling the system (see the module docstring) -------------------------------
+def _autonomous_rhs_template(t, x, p, out):
+    """``f(x, p)`` into ``out``: the right-hand side of an autonomous system, the time
+    ``t`` unused (its computation is dead code once inlined)."""
+    _RHS(x, p, out)
+
+
+def _timed_rhs_template(t, x, p, out):
+    """``f(t, x, p)`` into ``out``: a right-hand side that depends on time."""
+    _RHS(t, x, p, out)
+
+
 def _dimension_template(y):
     """``n``: the constant ``_N`` of a driver built for one dimension, else ``y.size``."""
     return _N if _N > 0 else y.size
@@ -238,7 +260,7 @@ def _dense_eval_template(theta, y_old, F, out):
         out[i] = y_old[i] + acc
 
 
-def _step_template(y, h, p, K, y_new, tmp, rtol, atol):
+def _step_template(t, y, h, p, K, y_new, tmp, rtol, atol):
     r"""One DOP853 step of size ``h`` from ``y``, ``K[0] = f(y)``; returns its error ``err``.
 
     Stages ``k_s = f(y + h Σ_{j<s} a_{sj} k_j)``, ``s = 2 … 12``, into ``K[1:12]`` (only
@@ -258,46 +280,46 @@ def _step_template(y, h, p, K, y_new, tmp, rtol, atol):
     n = _dimension(y)
     for i in range(n):
         tmp[i] = y[i] + h * (T.A2_1 * K[0, i])
-    _RHS(tmp, p, K[1])
+    _rhs_at(t + T.C2 * h, tmp, p, K[1])
     for i in range(n):
         tmp[i] = y[i] + h * (T.A3_1 * K[0, i] + T.A3_2 * K[1, i])
-    _RHS(tmp, p, K[2])
+    _rhs_at(t + T.C3 * h, tmp, p, K[2])
     for i in range(n):
         tmp[i] = y[i] + h * (T.A4_1 * K[0, i] + T.A4_3 * K[2, i])
-    _RHS(tmp, p, K[3])
+    _rhs_at(t + T.C4 * h, tmp, p, K[3])
     for i in range(n):
         tmp[i] = y[i] + h * (T.A5_1 * K[0, i] + T.A5_3 * K[2, i] + T.A5_4 * K[3, i])
-    _RHS(tmp, p, K[4])
+    _rhs_at(t + T.C5 * h, tmp, p, K[4])
     for i in range(n):
         tmp[i] = y[i] + h * (T.A6_1 * K[0, i] + T.A6_4 * K[3, i] + T.A6_5 * K[4, i])
-    _RHS(tmp, p, K[5])
+    _rhs_at(t + T.C6 * h, tmp, p, K[5])
     for i in range(n):
         tmp[i] = y[i] + h * (T.A7_1 * K[0, i] + T.A7_4 * K[3, i] + T.A7_5 * K[4, i]
                              + T.A7_6 * K[5, i])
-    _RHS(tmp, p, K[6])
+    _rhs_at(t + T.C7 * h, tmp, p, K[6])
     for i in range(n):
         tmp[i] = y[i] + h * (T.A8_1 * K[0, i] + T.A8_4 * K[3, i] + T.A8_5 * K[4, i]
                              + T.A8_6 * K[5, i] + T.A8_7 * K[6, i])
-    _RHS(tmp, p, K[7])
+    _rhs_at(t + T.C8 * h, tmp, p, K[7])
     for i in range(n):
         tmp[i] = y[i] + h * (T.A9_1 * K[0, i] + T.A9_4 * K[3, i] + T.A9_5 * K[4, i]
                              + T.A9_6 * K[5, i] + T.A9_7 * K[6, i] + T.A9_8 * K[7, i])
-    _RHS(tmp, p, K[8])
+    _rhs_at(t + T.C9 * h, tmp, p, K[8])
     for i in range(n):
         tmp[i] = y[i] + h * (T.A10_1 * K[0, i] + T.A10_4 * K[3, i] + T.A10_5 * K[4, i]
                              + T.A10_6 * K[5, i] + T.A10_7 * K[6, i] + T.A10_8 * K[7, i]
                              + T.A10_9 * K[8, i])
-    _RHS(tmp, p, K[9])
+    _rhs_at(t + T.C10 * h, tmp, p, K[9])
     for i in range(n):
         tmp[i] = y[i] + h * (T.A11_1 * K[0, i] + T.A11_4 * K[3, i] + T.A11_5 * K[4, i]
                              + T.A11_6 * K[5, i] + T.A11_7 * K[6, i] + T.A11_8 * K[7, i]
                              + T.A11_9 * K[8, i] + T.A11_10 * K[9, i])
-    _RHS(tmp, p, K[10])
+    _rhs_at(t + T.C11 * h, tmp, p, K[10])
     for i in range(n):
         tmp[i] = y[i] + h * (T.A12_1 * K[0, i] + T.A12_4 * K[3, i] + T.A12_5 * K[4, i]
                              + T.A12_6 * K[5, i] + T.A12_7 * K[6, i] + T.A12_8 * K[7, i]
                              + T.A12_9 * K[8, i] + T.A12_10 * K[9, i] + T.A12_11 * K[10, i])
-    _RHS(tmp, p, K[11])
+    _rhs_at(t + T.C12 * h, tmp, p, K[11])
     err5 = 0.0
     err3 = 0.0
     finite = 0.0
@@ -323,7 +345,7 @@ def _step_template(y, h, p, K, y_new, tmp, rtol, atol):
         err = abs(h) * err5 / math.sqrt((err5 + 0.01 * err3) * n)
         scale = SAFETY / math.sqrt(math.sqrt(math.sqrt(err)))
     # f(y_new) last: the step control above does not wait for it (nor it for them).
-    _RHS(y_new, p, K[12])
+    _rhs_at(t + h, y_new, p, K[12])
     for i in range(n):
         finite += K[12, i] * 0.0
     if finite != 0.0:
@@ -331,7 +353,7 @@ def _step_template(y, h, p, K, y_new, tmp, rtol, atol):
     return err, scale
 
 
-def _dense_template(y_old, y_new, h, p, K, F, tmp):
+def _dense_template(t, y_old, y_new, h, p, K, F, tmp):
     """Coefficients ``F`` (7, n) of the interpolant on the step just accepted.
 
     Three extra stages (14–16 of the extended tableau, into ``K[13:16]``) are
@@ -344,17 +366,17 @@ def _dense_template(y_old, y_new, h, p, K, F, tmp):
         tmp[i] = y_old[i] + h * (T.A14_1 * K[0, i] + T.A14_7 * K[6, i] + T.A14_8 * K[7, i]
                                  + T.A14_9 * K[8, i] + T.A14_10 * K[9, i] + T.A14_11 * K[10, i]
                                  + T.A14_12 * K[11, i] + T.A14_13 * K[12, i])
-    _RHS(tmp, p, K[13])
+    _rhs_at(t + T.C14 * h, tmp, p, K[13])
     for i in range(n):
         tmp[i] = y_old[i] + h * (T.A15_1 * K[0, i] + T.A15_6 * K[5, i] + T.A15_7 * K[6, i]
                                  + T.A15_8 * K[7, i] + T.A15_11 * K[10, i] + T.A15_12 * K[11, i]
                                  + T.A15_13 * K[12, i] + T.A15_14 * K[13, i])
-    _RHS(tmp, p, K[14])
+    _rhs_at(t + T.C15 * h, tmp, p, K[14])
     for i in range(n):
         tmp[i] = y_old[i] + h * (T.A16_1 * K[0, i] + T.A16_6 * K[5, i] + T.A16_7 * K[6, i]
                                  + T.A16_8 * K[7, i] + T.A16_9 * K[8, i] + T.A16_13 * K[12, i]
                                  + T.A16_14 * K[13, i] + T.A16_15 * K[14, i])
-    _RHS(tmp, p, K[15])
+    _rhs_at(t + T.C16 * h, tmp, p, K[15])
     for i in range(n):
         dy = y_new[i] - y_old[i]
         F[0, i] = dy
@@ -402,7 +424,7 @@ def _initial_step_template(y0, f0, p, t_end, rtol, atol, y1, f1):
     h0 = min(h0, t_end)
     for i in range(n):
         y1[i] = y0[i] + h0 * f0[i]
-    _RHS(y1, p, f1)
+    _rhs_at(h0, y1, p, f1)
     d2 = 0.0
     for i in range(n):
         sc = atol[i] + abs(y0[i]) * rtol
@@ -515,7 +537,7 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
     n_acc = 0
     n_rej = 0
 
-    _RHS(y, p, f)
+    _rhs_at(0.0, y, p, f)
     stop = not _all_finite(f)
     g_prev = -1.0
     g_prev_known = True                        # g_prev is g(y), evaluated
@@ -562,7 +584,7 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
                 t_new = t_end
             h = t_new - t
             h_abs = h
-            err, scale = _step(y, h, p, K, y_new, tmp, rtol, atol)
+            err, scale = _step(t, y, h, p, K, y_new, tmp, rtol, atol)
             nonfinite = not math.isfinite(err)
             if err < 1.0:
                 factor = min(MAX_FACTOR, scale)
@@ -605,7 +627,7 @@ def _integrate_one_template(p, x0, t_end, transient, sample_time, save_time, sav
                         and _crosses(s_prev, s_new, section_direction))
         if (diverged or crossing or (i_sample < n_samples and sample_time[i_sample] < t_new)
                 or (i_save < n_saved and save_time[i_save] < t_new)):
-            _dense(y, y_new, h, p, K, F, tmp)
+            _dense(t, y, y_new, h, p, K, F, tmp)
 
         t_stop = t_new
         if diverged:
@@ -708,6 +730,9 @@ _TEMPLATES = {
 
 
 _INLINED = ("_dimension", "_dense_eval", "_below_bound", "_step", "_dense")
+
+#: The adapter that calls the system's right-hand side, by whether it takes the time.
+_RHS_ADAPTERS = {False: _autonomous_rhs_template, True: _timed_rhs_template}
 
 
 @njit
@@ -842,7 +867,8 @@ def _sections(sections) -> tuple:
     return out
 
 
-def driver_key(rhs, divergence=None, sections=(), dimension=None, lipschitz=False) -> str | None:
+def driver_key(rhs, divergence=None, sections=(), dimension=None, lipschitz=False,
+               time_dependent=False) -> str | None:
     """SHA-256 (hex) of everything the compiled driver of one system depends on.
 
     That is: the source closure (:func:`dualspin.sources.source_digest`) of every
@@ -852,15 +878,15 @@ def driver_key(rhs, divergence=None, sections=(), dimension=None, lipschitz=Fals
     slots that :mod:`dualspin.model.parameters` fixes, say) counts; the bytecode of
     those functions and the values of the globals Numba freezes into them (slot
     indices, the Butcher tableau); which events are watched; the ``dimension`` the
-    driver is specialised to (None: any); and the Python, NumPy, Numba and llvmlite
-    versions.  Comments, docstrings and formatting do not count.
+    driver is specialised to (None: any); whether the right-hand side takes the time;
+    and the Python, NumPy, Numba and llvmlite versions.  Comments, docstrings and formatting do not count.
     None when no such key can be given (see :func:`_kernel_code`): the driver is then
     not cached on disk.
     """
     div = _never_diverges if divergence is None else divergence
     secs = _sections(sections)
     code = _kernel_code([rhs, div, *(secs or (_no_section,)), *_TEMPLATES.values(),
-                         _driver_template])
+                         _RHS_ADAPTERS[bool(time_dependent)], _driver_template])
     if code is None:
         return None
     modules, texts = code
@@ -868,7 +894,8 @@ def driver_key(rhs, divergence=None, sections=(), dimension=None, lipschitz=Fals
              f"numba {numba.__version__}", f"llvmlite {llvmlite.__version__}",
              f"divergence {divergence is not None} sections {len(secs)}",
              f"dimension {_dimension_constant(dimension)}",
-             f"lipschitz {bool(lipschitz) and divergence is not None}"]
+             f"lipschitz {bool(lipschitz) and divergence is not None}",
+             f"time {bool(time_dependent)}"]
     try:
         for root in sorted(modules):
             names = sorted(modules[root])
@@ -879,7 +906,8 @@ def driver_key(rhs, divergence=None, sections=(), dimension=None, lipschitz=Fals
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
 
-def build_driver(rhs, divergence=None, sections=(), dimension=None, lipschitz=False):
+def build_driver(rhs, divergence=None, sections=(), dimension=None, lipschitz=False,
+                 time_dependent=False):
     """Compile (or load from Numba's on-disk cache) the batch driver for one system.
 
     ``dimension`` is the number of states ``n`` the driver is built for: it enters
@@ -893,7 +921,9 @@ def build_driver(rhs, divergence=None, sections=(), dimension=None, lipschitz=Fa
     every process.  Compilation is lazy: it happens at the first call.
     ``sections`` (one ``@njit`` function or up to :data:`MAX_SECTIONS` of them) are the
     section functions the driver can watch; its ``section_index`` argument chooses
-    one (−1: none).
+    one (−1: none).  With ``time_dependent`` the right-hand side is
+    ``rhs(t, x, p, out)``, called at the time of each stage (``t + c_s h``); the
+    divergence and section functions stay functions of ``(x, p)``.
     """
     div = _never_diverges if divergence is None else divergence
     secs = _sections(sections)
@@ -904,15 +934,18 @@ def build_driver(rhs, divergence=None, sections=(), dimension=None, lipschitz=Fa
                      _HAS_SEC=bool(secs), _N=n,
                      _HAS_LIPSCHITZ=bool(lipschitz) and divergence is not None,
                      **{f"_SEC{k}": fn for k, fn in enumerate(slots)})
-    key = driver_key(rhs, divergence, secs, dimension, lipschitz)
+    key = driver_key(rhs, divergence, secs, dimension, lipschitz, time_dependent)
     disk_cached = key is not None
     digest = key[:24] if key is not None else "uncached"
-    label = re.sub(r"\W", "_", getattr(rhs, "__name__", "rhs"))[:40] + f"_n{n}"
-    for name, template in _TEMPLATES.items():
+    label = (re.sub(r"\W", "_", getattr(rhs, "__name__", "rhs"))[:40] + f"_n{n}"
+             + ("_t" if time_dependent else ""))
+    templates = {"_rhs_at": _RHS_ADAPTERS[bool(time_dependent)], **_TEMPLATES}
+    for name, template in templates.items():
         fn = types.FunctionType(template.__code__, namespace, name)
         fn.__qualname__ = f"{name}_{label}_{digest}"
         fn.__doc__ = template.__doc__
-        namespace[name] = njit(fn, inline="always" if name in _INLINED else "never")
+        namespace[name] = njit(fn, inline="always" if name in _INLINED or name == "_rhs_at"
+                               else "never")
     fn = types.FunctionType(_driver_template.__code__, namespace, "_driver")
     fn.__qualname__ = f"dop853_batch_{label}_{digest}"
     fn.__doc__ = _driver_template.__doc__

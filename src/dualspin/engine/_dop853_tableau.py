@@ -8,8 +8,10 @@ holds them equal to SciPy's arrays bit for bit, zeros included.  A copy here kee
 Names count stages from 1, as HNW I and Hairer's ``dop853.f`` do: stage ``s`` is
 ``k_s = f(y + h Σ_{j<s} a_{sj} k_j)``, ``k_1 = f(y)``; stage 13 is ``f(y_{n+1})`` (first
 same as last) and stages 14–16 serve only the dense output.  A coefficient that is not
-named here is zero.  The method is autonomous in this package (``x' = f(x, p)``), so
-the nodes ``c_s`` are not needed.
+named here is zero.
+
+* ``C{s}`` = ``c_s``: the nodes, stage ``s`` evaluated at ``t + c_s h`` (read only by the
+  drivers of right-hand sides that depend on time; ``c_1 = 0``, ``c_13 = 1``).
 
 * ``A{s}_{j}`` = ``a_{sj}``, ``2 ≤ s ≤ 16``, ``s ≠ 13``: the stage weights (SciPy's
   ``A[s − 1, j − 1]``; its row 13 is ``b``).
@@ -174,3 +176,18 @@ D7_13 = -43.53345659001114
 D7_14 = 96.32455395918828
 D7_15 = -39.17726167561544
 D7_16 = -149.72683625798564
+
+C2 = 0.05260015195876773
+C3 = 0.0789002279381516
+C4 = 0.1183503419072274
+C5 = 0.2816496580927726
+C6 = 0.3333333333333333
+C7 = 0.25
+C8 = 0.3076923076923077
+C9 = 0.6512820512820513
+C10 = 0.6
+C11 = 0.8571428571428571
+C12 = 1.0
+C14 = 0.1
+C15 = 0.2
+C16 = 0.7777777777777778

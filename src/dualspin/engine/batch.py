@@ -124,7 +124,8 @@ class CompiledSystem:
         ``@njit`` function ``rhs(x, p, out) -> None``: ``x`` float64 (n,), ``p``
         float64 (m,) ordered as ``parameter_names``; writes ``dx/dt`` [state unit/s]
         into ``out`` (n,).  All three are contiguous work buffers of the
-        integrator: only ``out`` may be written.
+        integrator: only ``out`` may be written.  With ``time_dependent`` it is
+        ``rhs(t, x, p, out)``, ``t`` the time since the start of the run [s].
     state_names:
         Names of the ``n`` state components, in order.
     parameter_names:
@@ -147,6 +148,10 @@ class CompiledSystem:
         driver: integrating with any of them, or with none, runs that driver.  A
         section passed to :func:`integrate_batch` that is not among them has a driver
         of its own.
+    time_dependent:
+        Whether ``rhs`` takes the time first (``x' = f(t, x, p)``, a gust history say);
+        False for an autonomous system.  The equilibrium, Hopf and periodic-orbit
+        analyses need an autonomous one.
     odd_parameters:
         Optional point symmetry: ``odd_parameters(p)`` names the parameters ``R``
         reverses in ``f(−x, R p) = −f(x, p)``, ``g(−x, R p) = g(x, p)``, or returns
@@ -161,6 +166,7 @@ class CompiledSystem:
     divergence_lipschitz: Any = None
     sections: tuple = ()
     odd_parameters: Any = None
+    time_dependent: bool = False
 
     def __post_init__(self):
         # Accept lists for the names but store tuples: the system is hashable.
@@ -169,7 +175,9 @@ class CompiledSystem:
                            _names("parameter_names", self.parameter_names))
         if not self.state_names:
             raise ValueError("state_names is empty: a system needs at least one state")
-        _require_njit("rhs", self.rhs, "rhs(x, p, out) -> None")
+        _require_njit("rhs", self.rhs, "rhs(t, x, p, out) -> None" if self.time_dependent
+                      else "rhs(x, p, out) -> None")
+        object.__setattr__(self, "time_dependent", bool(self.time_dependent))
         if self.divergence is not None:
             _require_njit("divergence", self.divergence, "g(x, p) -> float")
         sections = tuple(self.sections)
@@ -379,11 +387,13 @@ def _driver_for(system: CompiledSystem, section):
         sections = (section,)
     index = sections.index(section) if section is not None else -1
     lipschitz = system.divergence_lipschitz is not None
-    key = (system.rhs, system.divergence, sections, system.dimension, lipschitz)
+    key = (system.rhs, system.divergence, sections, system.dimension, lipschitz,
+           system.time_dependent)
     with _LOCK:
         if key not in _DRIVERS:
             driver, disk_cached = _dop853.build_driver(system.rhs, system.divergence, sections,
-                                                       system.dimension, lipschitz)
+                                                       system.dimension, lipschitz,
+                                                       system.time_dependent)
             _DRIVERS[key] = driver
             _WATCHED[key] = _WatchedDriver(driver, _driver_label(system, sections), disk_cached)
         return _WATCHED[key], index

@@ -105,6 +105,9 @@ def variational_system(system: CompiledSystem, jacobian) -> CompiledSystem:
     if not isinstance(jacobian, Dispatcher):
         raise ValueError(f"jacobian must be a numba @njit function jac(x, p, out) -> None, got "
                          f"{jacobian!r}")
+    if system.time_dependent:
+        raise ValueError("variational_system: the system's right-hand side depends on time; "
+                         "periodic orbits and their monodromy need an autonomous system")
     key = (system.rhs, jacobian, system.state_names, system.parameter_names)
     with _LOCK:
         if key not in _BUILT:
