@@ -28,7 +28,7 @@ from numba import njit
 
 from .parameters import FIELD_SPECS, RocketParameters
 
-__all__ = ["PARAMETER_NAMES", "parameter_vector", "rocket_rhs_compiled",
+__all__ = ["PARAMETER_NAMES", "parameter_vector", "rocket_rhs_compiled", "rocket_rhs_in_wind",
            "rocket_jacobian_compiled", "rocket_divergence_compiled",
            "rocket_delta1_rate_compiled", "rocket_delta2_rate_compiled"]
 
@@ -70,7 +70,14 @@ def _total_angle(c1, s1, c2, s2):
 
 @njit(inline="always")
 def _shared_terms(x, p):
-    """The quantities of eq. 17 that the right-hand side and its Jacobian both use.
+    """:func:`_shared_terms_in_wind` in the parameters' own wind ``(w_y2, w_z2)``."""
+    return _shared_terms_in_wind(x, p, p[_WY], p[_WZ])
+
+
+@njit(inline="always")
+def _shared_terms_in_wind(x, p, wy2, wz2):
+    """The quantities of eq. 17 that the right-hand side and its Jacobian both use, in
+    the transverse wind ``(wy2, wz2)`` [m/s] (the other parameters from ``p``).
 
     Inlined into both (``inline="always"``): returned as a tuple from a separate
     function, they cost a third more per evaluation.
@@ -84,7 +91,6 @@ def _shared_terms(x, p):
     """
     c1, s1 = math.cos(x[0]), math.sin(x[0])
     c2, s2 = math.cos(x[1]), math.sin(x[1])
-    wy2, wz2 = p[_WY], p[_WZ]
     u = p[_SPEED] - p[_WX]
     q = p[_RHO] * math.pi * p[_DIAM] ** 2 / 8.0
     return (c1, s1, c2, s2, s2 / c2, x[2], x[3], wy2, wz2, u,
@@ -97,8 +103,15 @@ def _shared_terms(x, p):
 @njit
 def rocket_rhs_compiled(x, p, out):
     """Write ``dx/dt`` of the state ``x = (δ1, δ2, ωη, ωζ)`` into ``out`` (eq. 17)."""
+    rocket_rhs_in_wind(x, p, p[_WY], p[_WZ], out)
+
+
+@njit(inline="always")
+def rocket_rhs_in_wind(x, p, wy2, wz2, out):
+    """:func:`rocket_rhs_compiled` in the transverse wind ``(wy2, wz2)`` [m/s] instead of
+    the parameters' own: the right-hand side of a wind that changes with time."""
     (c1, s1, c2, s2, t2, we, wz, wy2, wz2, u, vr, q, K, P, vrx, vry, vrz,
-     delta) = _shared_terms(x, p)
+     delta) = _shared_terms_in_wind(x, p, wy2, wz2)
     mz = p[_MZ0] + p[_MZ2] * delta * delta
     mzz = p[_MZZ0] + p[_MZZ2] * delta * delta
     if p[_AXIAL] != 0.0:

@@ -39,7 +39,10 @@ carries exactly its share of the variance, ``a_k² / 2 = S(u_k) − S(u_{k−1})
 the variance of the realised process is σ² whatever ``K``; its frequency ``ω_k`` is drawn
 inside the band with the density of the spectrum there (a uniform share of the band's
 variance, inverted through ``S``), so that the expected spectrum of the realisations is
-Dryden's exactly, and its phase ``φ_k`` uniformly on [0, 2π).
+Dryden's exactly up to ``u_max``, and its phase ``φ_k`` uniformly on [0, 2π).  The last
+band carries the whole tail above ``u_max`` (a share ``≈ 1/(π u_max)`` of σ², 0.3 % at the
+default 100) at a frequency in [u_max, 2 u_max]: the highest frequency, which sets the
+smallest step of the integration, stays bounded.
 
 The history is smooth, so that the integrator stays adaptive, and it is a deterministic
 function of (seed, index): the generator is NumPy's PCG64 seeded with
@@ -172,9 +175,14 @@ def realise(seed: int, index: int, *, sigma: float, length: float, speed: float,
     # The frequency of band k at the variance fraction `draw` inside it: distributed as
     # the spectrum over the band, so that the expected spectrum is Dryden's exactly.
     below = dryden_variance_below(edges[:-1], sigma, length, speed)
-    target = (below[None, :] + draw * share[None, :]) / sigma ** 2 if sigma > 0 else draw * 0
+    # The last band, [u_max, ∞), keeps the whole tail's variance but its frequency is
+    # drawn as the spectrum over [u_max, 2 u_max]: a bounded highest frequency, which
+    # bounds the step the integrator needs.
+    top = dryden_variance_below(2.0 * edges[-2], sigma, length, speed)
+    span = np.concatenate([share[:-1], [top - below[-1]]])
+    target = (below[None, :] + draw * span[None, :]) / sigma ** 2 if sigma > 0 else draw * 0
     frequency = _invert_variance(target, edges[:-1] * length / speed,
-                                 np.minimum(edges[1:], 1e6 * edges[-2]) * length / speed) * to_omega
+                                 np.minimum(edges[1:], 2.0 * edges[-2]) * length / speed) * to_omega
     phase = 2.0 * math.pi * rng.random((components, terms))
     return GustHistory(np.broadcast_to(amplitude, (components, terms)).copy(), frequency, phase)
 
