@@ -114,3 +114,17 @@ def test_the_atlas_benchmark_runs_and_its_loop_agrees_with_the_engine():
     assert "9 problems" in out.stdout and "| engine (2 numba threads) |" in out.stdout
     diff = float(re.search(r"critical values on the sample: (\S+) rad-3", out.stdout)[1])
     assert diff <= 0.005
+
+
+def test_the_turbulence_benchmark_runs_and_its_loop_agrees_with_the_engine():
+    """bench_turbulence.py on 40 trajectories: nothing timed here, only that it runs, that
+    solve_ivp over the same gust histories gives the engine's outcomes and final states,
+    and its table."""
+    out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "bench_turbulence.py"),
+                          "-n", "40", "--repeats", "1", "--sample", "2"],
+                         capture_output=True, text=True, timeout=600, cwd=ROOT)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert "40 trajectories of 7 s" in out.stdout and "| engine (2 numba threads) |" in out.stdout
+    assert "outcomes equal" in out.stdout
+    diff = float(re.search(r"difference of the final states (\S+)", out.stdout)[1])
+    assert diff <= 1e-6

@@ -50,6 +50,10 @@ def test_a_history_is_the_seed_s_and_the_index_s_alone():
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
     assert not np.array_equal(a.phase, c.phase)
     assert a.amplitude.shape == (2, 48)
+    many = tb.realise_many(7, [9, 3, 4], sigma=SIGMA, length=L, speed=V)   # any company
+    for name in ("amplitude", "frequency", "phase"):
+        np.testing.assert_array_equal(getattr(many, name)[1], getattr(a, name))
+        np.testing.assert_array_equal(getattr(many, name)[2], getattr(c, name))
 
 
 def test_the_realised_variance_is_sigma_squared():

@@ -61,7 +61,7 @@ import numpy as np
 
 __all__ = ["FEET", "HIGH_ALTITUDE_SCALE", "HIGH_ALTITUDE_INTENSITY", "SEVERITY",
            "scale_length", "intensity", "dryden_psd", "dryden_variance_below",
-           "GustHistory", "realise", "gust_velocity"]
+           "GustHistory", "realise", "realise_many", "gust_velocity"]
 
 FEET = 0.3048                       # metres per foot
 HIGH_ALTITUDE_SCALE = 1750.0 * FEET  # transverse scale length above 2000 ft [m]
@@ -157,21 +157,36 @@ def realise(seed: int, index: int, *, sigma: float, length: float, speed: float,
     """The gust history of trajectory ``index`` under ``seed`` (module notes): ``terms``
     cosines per component, the inner band edges log-spaced over ``u = ωL/V`` in
     [``u_min``, ``u_max``]."""
+    many = realise_many(seed, [index], sigma=sigma, length=length, speed=speed,
+                        components=components, terms=terms, u_min=u_min, u_max=u_max)
+    return GustHistory(many.amplitude[0], many.frequency[0], many.phase[0])
+
+
+def realise_many(seed: int, indices, *, sigma: float, length: float, speed: float,
+                 components: int = 2, terms: int = 48, u_min: float = 1e-2,
+                 u_max: float = 1e2) -> GustHistory:
+    """The histories of trajectories ``indices`` (a :class:`GustHistory` of arrays
+    (N, components, terms)); each is :func:`realise`'s for its index, bit for bit,
+    whichever other indices it is realised with."""
     if not (isinstance(terms, int) and terms >= 2):
         raise ValueError(f"terms = {terms!r}: must be an integer >= 2")
     if not (0.0 < u_min < u_max and math.isfinite(u_max)):
         raise ValueError(f"u_min = {u_min!r}, u_max = {u_max!r}: need 0 < u_min < u_max < inf")
     if not (isinstance(components, int) and components >= 1):
         raise ValueError(f"components = {components!r}: must be an integer >= 1")
-    if int(seed) < 0 or int(index) < 0:
-        raise ValueError(f"seed = {seed!r} and index = {index!r} must be integers >= 0")
+    indices = [int(k) for k in np.atleast_1d(indices)]
+    if int(seed) < 0 or any(k < 0 for k in indices):
+        raise ValueError(f"seed = {seed!r} and the indices must be integers >= 0")
     _check(sigma, length, speed)
     to_omega = speed / length
     edges = np.concatenate([[0.0], np.geomspace(u_min, u_max, terms - 1), [np.inf]]) * to_omega
     share = np.diff(dryden_variance_below(edges, sigma, length, speed))
     amplitude = np.sqrt(2.0 * np.maximum(share, 0.0))
-    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence([int(seed), int(index)])))
-    draw = rng.random((components, terms))
+    draws = np.empty((2, len(indices), components, terms))
+    for n, index in enumerate(indices):
+        rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence([int(seed), index])))
+        draws[0, n] = rng.random((components, terms))
+        draws[1, n] = rng.random((components, terms))
     # The frequency of band k at the variance fraction `draw` inside it: distributed as
     # the spectrum over the band, so that the expected spectrum is Dryden's exactly.
     below = dryden_variance_below(edges[:-1], sigma, length, speed)
@@ -180,24 +195,24 @@ def realise(seed: int, index: int, *, sigma: float, length: float, speed: float,
     # bounds the step the integrator needs.
     top = dryden_variance_below(2.0 * edges[-2], sigma, length, speed)
     span = np.concatenate([share[:-1], [top - below[-1]]])
-    target = (below[None, :] + draw * span[None, :]) / sigma ** 2 if sigma > 0 else draw * 0
+    target = (below + draws[0] * span) / sigma ** 2 if sigma > 0 else draws[0] * 0.0
     frequency = _invert_variance(target, edges[:-1] * length / speed,
                                  np.minimum(edges[1:], 2.0 * edges[-2]) * length / speed) * to_omega
-    phase = 2.0 * math.pi * rng.random((components, terms))
-    return GustHistory(np.broadcast_to(amplitude, (components, terms)).copy(), frequency, phase)
+    phase = 2.0 * math.pi * draws[1]
+    shape = (len(indices), components, terms)
+    return GustHistory(np.broadcast_to(amplitude, shape).copy(), frequency, phase)
 
 
 def _invert_variance(fraction: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """``u`` in [lo, hi] (broadcast) with ``S(u)/σ² = fraction``, by bisection on log u
-    (the first band's lower end 0 by plain bisection); to a relative 1e-12."""
+    """``u`` in [lo, hi] (broadcast) with ``S(u)/σ² = fraction``: a fixed 100 steps of
+    bisection (on log u; the first band's, from 0, plain), each element on its own, so
+    that the result of one does not depend on the others."""
     lo = np.broadcast_to(lo, fraction.shape).astype(float)
     hi = np.broadcast_to(hi, fraction.shape).astype(float)
-    for _ in range(200):
+    for _ in range(100):
         mid = np.where(lo > 0.0, np.sqrt(lo * hi), 0.5 * (lo + hi))
         low = (2.0 * np.arctan(mid) - mid / (1.0 + mid * mid)) / math.pi < fraction
         lo, hi = np.where(low, mid, lo), np.where(low, hi, mid)
-        if np.all(hi - lo <= 1e-12 * hi):
-            break
     return 0.5 * (lo + hi)
 
 
