@@ -28,7 +28,6 @@ sample, and prints the load average before and after; run it on a quiet machine.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import math
 import os
 import statistics
@@ -48,9 +47,8 @@ from dualspin.engine.batch import integrate_batch  # noqa: E402
 from dualspin.model import total_angle_of_attack  # noqa: E402
 from dualspin.model import turbulence as tb  # noqa: E402
 from dualspin.model.compiled import parameter_vector  # noqa: E402
-from dualspin.model.gusts import (gust_parameter_names, gust_parameter_vector,  # noqa: E402
-                                  rocket_gust_rhs_compiled)
-from dualspin.studies.common import rocket_compiled_system  # noqa: E402
+from dualspin.model.gusts import gust_parameter_vector, rocket_gust_rhs_compiled  # noqa: E402
+from dualspin.studies.common import rocket_gust_compiled_system  # noqa: E402
 from dualspin.studies.outcomes import DETECTION_MARGIN  # noqa: E402
 from workload import ATOL, CONFIG, RTOL  # noqa: E402
 
@@ -58,13 +56,6 @@ T_END = 7.0            # s
 MEAN_WIND = 45.0       # m/s, w_y2
 ALTITUDE = 13_000.0    # m, the apex
 SEED = 20251222
-
-
-def gust_system(terms: int):
-    """The rocket in a mean wind plus gusts, as a time-dependent compiled system."""
-    return dataclasses.replace(rocket_compiled_system(), rhs=rocket_gust_rhs_compiled,
-                               time_dependent=True, parameter_names=gust_parameter_names(terms),
-                               odd_parameters=None, sections=())
 
 
 def workload(n: int, terms: int, u_max: float):
@@ -109,7 +100,7 @@ def main(argv=None) -> None:
     start = time.perf_counter()
     vectors, x0, bound, sigma = workload(args.n, args.terms, args.u_max)
     realised = time.perf_counter() - start
-    system = gust_system(args.terms)
+    system = rocket_gust_compiled_system(args.terms)
     x = np.repeat(x0[None], args.n, 0)
     integrate_batch(system, vectors[:2], x[:2], T_END)            # compile or load the driver
     times = []

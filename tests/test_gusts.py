@@ -16,16 +16,9 @@ from dualspin.model import turbulence as tb
 from dualspin.model.compiled import PARAMETER_NAMES, parameter_vector
 from dualspin.model.gusts import (GUST_OFFSET, gust_parameter_names, gust_parameter_vector,
                                   rocket_gust_rhs_compiled)
-from dualspin.studies.common import rocket_compiled_system
+from dualspin.studies.common import rocket_compiled_system, rocket_gust_compiled_system
 
 WY, WZ = PARAMETER_NAMES.index("wy2"), PARAMETER_NAMES.index("wz2")
-
-
-def _gust_system(terms):
-    steady = rocket_compiled_system()
-    return dataclasses.replace(steady, rhs=rocket_gust_rhs_compiled, time_dependent=True,
-                               parameter_names=gust_parameter_names(terms),
-                               odd_parameters=None, sections=())
 
 
 def _history(a, w, phi):
@@ -51,7 +44,7 @@ def test_without_gusts_the_motion_is_the_steady_wind_s(config):
     still = _history([[0.0, 0.0], [0.0, 0.0]], [[0.7, 3.0], [1.1, 5.0]], [[0.1, 2.0], [3.0, 1.0]])
     gusty = np.array([gust_parameter_vector(p, still) for p in params])
     steady = integrate_batch(rocket_compiled_system(), params, x0, 14.0, sample_interval=0.1)
-    moving = integrate_batch(_gust_system(2), gusty, x0, 14.0, sample_interval=0.1)
+    moving = integrate_batch(rocket_gust_compiled_system(2), gusty, x0, 14.0, sample_interval=0.1)
     assert 0 in steady.status and 1 in steady.status
     _same(steady, moving)
 
@@ -66,7 +59,7 @@ def test_a_constant_gust_is_a_shifted_mean_wind(config):
     shifted[:, WY] += 5.0
     shifted[:, WZ] += -3.0
     _same(integrate_batch(rocket_compiled_system(), shifted, x0, 14.0, sample_interval=0.1),
-          integrate_batch(_gust_system(1), gusty, x0, 14.0, sample_interval=0.1))
+          integrate_batch(rocket_gust_compiled_system(1), gusty, x0, 14.0, sample_interval=0.1))
 
 
 def test_the_right_hand_side_is_eq_17_in_the_wind_of_its_time(config):
@@ -91,5 +84,5 @@ def test_a_gust_vector_needs_a_rocket_vector_and_two_components(config):
         gust_parameter_vector(p, one)
     with pytest.raises(ValueError, match="rocket vector of shape"):
         gust_parameter_vector(p[:-1], _history([[1.0], [1.0]], [[1.0], [1.0]], [[0.0], [0.0]]))
-    assert isinstance(_gust_system(1), CompiledSystem)
+    assert isinstance(rocket_gust_compiled_system(1), CompiledSystem)
     assert len(gust_parameter_names(48)) == GUST_OFFSET + 1 + 6 * 48

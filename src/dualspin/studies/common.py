@@ -37,7 +37,7 @@ each study stores the reason beside the value (:func:`reason_variable`):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -113,6 +113,18 @@ def rocket_system(divergence_bound_rad: float = math.pi / 2) -> System:
 def rocket_compiled_system() -> CompiledSystem:
     """The rocket's angular motion as a compiled system (:func:`model_compiled_system`)."""
     return model_compiled_system(load_model(DEFAULT_MODEL))
+
+
+def rocket_gust_compiled_system(terms: int) -> CompiledSystem:
+    """The rocket in a mean wind plus gusts of ``terms`` cosines per component
+    (:mod:`dualspin.model.gusts`): :func:`rocket_compiled_system` with the time-dependent
+    right-hand side and its parameter vector; no sections, and no point symmetry (a gust
+    history is not reversed with the wind)."""
+    from ..model.gusts import gust_parameter_names, rocket_gust_rhs_compiled
+
+    return replace(rocket_compiled_system(), rhs=rocket_gust_rhs_compiled, time_dependent=True,
+                   parameter_names=gust_parameter_names(terms), odd_parameters=None,
+                   sections=())
 
 
 @dataclass(frozen=True)
