@@ -29,8 +29,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
-import statistics
 import sys
 import time
 from pathlib import Path
@@ -48,7 +46,8 @@ from dualspin.model import total_angle_of_attack  # noqa: E402
 from dualspin.model.compiled import parameter_vector  # noqa: E402
 from dualspin.studies.common import rocket_compiled_system  # noqa: E402
 from dualspin.studies.outcomes import DETECTION_MARGIN  # noqa: E402
-from workload import ATOL, CONFIG, RTOL, rocket_rhs_scipy  # noqa: E402
+from side_by_side import load, print_engine_and_loop, repeated  # noqa: E402
+from workload import ATOL, CONFIG, RTOL, rocket_rhs_scipy, spread  # noqa: E402
 
 T_END = 14.0                       # s
 LOWER, UPPER, TOLERANCE = 0.0, 60.0, 0.005   # rad-3
@@ -105,32 +104,22 @@ def main(argv=None) -> None:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--sample", type=int, default=6, help="problems the scipy loop solves")
     args = ap.parse_args(argv)
-    load = lambda: ", ".join(f"{v:.2f}" for v in os.getloadavg())  # noqa: E731
     print(f"load average before: {load()}")
     vectors, x0, bound = problems(args.side)
     k = len(vectors)
     engine(vectors[:2], x0)                                 # compile or load the driver
-    times = []
-    for _ in range(args.repeats):
-        start = time.perf_counter()
-        result = engine(vectors, x0)
-        times.append(time.perf_counter() - start)
+    times, result = repeated(lambda: engine(vectors, x0), args.repeats)
     runs = result.probe_value.size
     index = rocket_compiled_system().parameter_index("cm_alpha3")
-    sample = np.unique(np.linspace(0, k - 1, min(args.sample, k)).round().astype(int))
+    sample = spread(k, args.sample)
     start = time.perf_counter()
     loop = [scipy_bisection(vectors[i], x0, bound, index) for i in sample]
     loop_time = (time.perf_counter() - start) / sample.size * k
     agree = max(abs(0.5 * (a + b) - result.critical[i]) for (a, b), i in zip(loop, sample))
     print(f"{k} problems, {runs} trajectories of {T_END:g} s, tolerance {TOLERANCE} rad-3; "
           f"{int(np.sum(np.isfinite(result.critical)))} bracketed")
-    print("| method | min [s] | median [s] | per trajectory [ms] | ratio to engine |")
-    print("|---|---|---|---|---|")
-    best = min(times)
-    print(f"| engine (2 numba threads) | {best:.1f} | {statistics.median(times):.1f} | "
-          f"{1e3 * best / runs:.3f} | 1 |")
-    print(f"| scipy-loop (bisection by hand, {sample.size} problems, scaled to {k}) | "
-          f"{loop_time:.0f} | | {1e3 * loop_time / runs:.2f} | {loop_time / best:.0f}x |")
+    print_engine_and_loop(times, runs, loop_time, f"scipy-loop (bisection by hand, "
+                          f"{sample.size} problems, scaled to {k})")
     print(f"largest difference of the critical values on the sample: {agree:.2g} rad-3 "
           f"(tolerance {TOLERANCE})")
     print(f"load average after: {load()}")

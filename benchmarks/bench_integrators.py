@@ -35,6 +35,7 @@ from dualspin.sources import source_digest
 from dualspin.studies.common import rocket_compiled_system
 from floor import EVALS_AT_START, EVALS_PER_ATTEMPT, evaluations, rhs_cost_ns
 from methods import Missing, select
+from side_by_side import load
 from workload import (ACCURACY, ATOL, REF_ATOL, REF_RTOL, ROOT, RTOL, max_error,
                       reference_final_states, spread, workload_of_record)
 
@@ -136,10 +137,6 @@ def commit() -> str:
     except (OSError, subprocess.CalledProcessError):
         return "unknown (not a git checkout)"
     return head + (" with local changes under src/" if dirty else "")
-
-
-def load() -> str:
-    return ", ".join(f"{v:.2f}" for v in os.getloadavg())
 
 
 # -- the comparison ---------------------------------------------------------------------------

@@ -29,8 +29,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
-import statistics
 import sys
 import time
 from pathlib import Path
@@ -50,7 +48,8 @@ from dualspin.model.compiled import parameter_vector  # noqa: E402
 from dualspin.model.gusts import gust_parameter_vector, rocket_gust_rhs_compiled  # noqa: E402
 from dualspin.studies.common import rocket_gust_compiled_system  # noqa: E402
 from dualspin.studies.outcomes import DETECTION_MARGIN  # noqa: E402
-from workload import ATOL, CONFIG, RTOL  # noqa: E402
+from side_by_side import load, print_engine_and_loop, repeated  # noqa: E402
+from workload import ATOL, CONFIG, RTOL, spread  # noqa: E402
 
 T_END = 7.0            # s
 MEAN_WIND = 45.0       # m/s, w_y2
@@ -95,7 +94,6 @@ def main(argv=None) -> None:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--sample", type=int, default=20, help="trajectories the scipy loop runs")
     args = ap.parse_args(argv)
-    load = lambda: ", ".join(f"{v:.2f}" for v in os.getloadavg())  # noqa: E731
     print(f"load average before: {load()}")
     start = time.perf_counter()
     vectors, x0, bound, sigma = workload(args.n, args.terms, args.u_max)
@@ -103,12 +101,8 @@ def main(argv=None) -> None:
     system = rocket_gust_compiled_system(args.terms)
     x = np.repeat(x0[None], args.n, 0)
     integrate_batch(system, vectors[:2], x[:2], T_END)            # compile or load the driver
-    times = []
-    for _ in range(args.repeats):
-        start = time.perf_counter()
-        sol = integrate_batch(system, vectors, x, T_END)
-        times.append(time.perf_counter() - start)
-    sample = np.unique(np.linspace(0, args.n - 1, min(args.sample, args.n)).round().astype(int))
+    times, sol = repeated(lambda: integrate_batch(system, vectors, x, T_END), args.repeats)
+    sample = spread(args.n, args.sample)
     start = time.perf_counter()
     loop = [scipy_run(vectors[k], x0, bound) for k in sample]
     loop_time = (time.perf_counter() - start) / sample.size * args.n
@@ -120,13 +114,8 @@ def main(argv=None) -> None:
           f"per component to u = {args.u_max:g}; histories realised in {realised:.1f} s; "
           f"{diverged} diverged ({100 * diverged / args.n:.2f} %), "
           f"{sol.n_steps.mean():.0f} steps on average")
-    print("| method | min [s] | median [s] | per trajectory [ms] | ratio to engine |")
-    print("|---|---|---|---|---|")
-    best = min(times)
-    print(f"| engine (2 numba threads) | {best:.1f} | {statistics.median(times):.1f} | "
-          f"{1e3 * best / args.n:.3f} | 1 |")
-    print(f"| scipy-loop (solve_ivp DOP853, {sample.size} trajectories, scaled to {args.n}) | "
-          f"{loop_time:.0f} | | {1e3 * loop_time / args.n:.2f} | {loop_time / best:.0f}x |")
+    print_engine_and_loop(times, args.n, loop_time, f"scipy-loop (solve_ivp DOP853, "
+                          f"{sample.size} trajectories, scaled to {args.n})")
     print(f"on the sample: outcomes {'equal' if same else 'DIFFERENT'}, largest relative "
           f"difference of the final states {worst:.1g}")
     print(f"load average after: {load()}")
