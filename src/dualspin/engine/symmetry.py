@@ -70,10 +70,8 @@ def image_sources(system, params: np.ndarray, x0: np.ndarray, lo: np.ndarray,
     ``source[j] <= j``; ``source[j] == j`` where problem j is searched.
     """
     k = params.shape[0]
-    zeros_p = np.zeros_like(params)
-    zeros_x = np.zeros_like(x0)
-    dp = zeros_p if direction is None else direction
-    dx = zeros_x if state_direction is None else state_direction
+    dp = np.zeros_like(params) if direction is None else direction
+    dx = np.zeros_like(x0) if state_direction is None else state_direction
     m, n = params.shape[1], x0.shape[1]
     whole = np.concatenate([params, dp, x0, dx, np.stack([lo, hi, tol], axis=1)], axis=1)
     groups = [slice(0, 2 * m), slice(2 * m, 2 * m + 2 * n), slice(2 * m + 2 * n, None)]
@@ -81,18 +79,20 @@ def image_sources(system, params: np.ndarray, x0: np.ndarray, lo: np.ndarray,
     seen: dict[tuple, int] = {}
     source = np.arange(k)
     for j in range(k):
-        candidates = [whole[j]]
+        own = _key(whole[j])
+        candidates = [(own, whole[j])]
         reflected = _reflected(system, odd_names, params[j], x0[j], dp[j], dx[j], lo[j],
                                hi[j], index)
         if reflected is not None:
-            candidates.append(np.concatenate([*reflected, [lo[j], hi[j], tol[j]]]))
-        for vector in candidates:
-            i = seen.get(_key(vector))
+            image = np.concatenate([*reflected, [lo[j], hi[j], tol[j]]])
+            candidates.append((_key(image), image))
+        for key, vector in candidates:
+            i = seen.get(key)
             if i is not None and _close(whole[i], vector, groups):
                 source[j] = i
                 break
         else:
-            seen.setdefault(_key(whole[j]), j)
+            seen.setdefault(own, j)
     return source
 
 
