@@ -1,4 +1,5 @@
-"""The rocket in a mean wind plus a gust history: no gust is the steady wind bit for bit,
+"""The rocket in a mean wind plus a gust history: no gust is the steady wind bit for bit
+(against the autonomous right-hand side of eq. 17, which the variational equations keep),
 and the right-hand side at time t is eq. 17 in the wind of that time."""
 
 from __future__ import annotations
@@ -16,7 +17,9 @@ from dualspin.model import turbulence as tb
 from dualspin.model.compiled import PARAMETER_NAMES, parameter_vector
 from dualspin.model.gusts import (GUST_OFFSET, gust_parameter_names, gust_parameter_vector,
                                   rocket_gust_rhs_compiled)
-from dualspin.studies.common import rocket_compiled_system, rocket_gust_compiled_system
+from dualspin.model.catalog import DEFAULT_MODEL, load_model
+from dualspin.studies.common import (model_autonomous_system, rocket_compiled_system,
+                                     rocket_gust_compiled_system)
 
 WY, WZ = PARAMETER_NAMES.index("wy2"), PARAMETER_NAMES.index("wz2")
 
@@ -34,6 +37,11 @@ def _runs(config, winds):
     return params, x0
 
 
+def _autonomous():
+    """The rocket's autonomous system, ``rhs(x, p, out)``: the reference of the forced one."""
+    return model_autonomous_system(load_model(DEFAULT_MODEL))
+
+
 def _same(a, b):
     for name in ("status", "final_time", "final_state", "samples", "n_steps"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
@@ -43,10 +51,13 @@ def test_without_gusts_the_motion_is_the_steady_wind_s(config):
     params, x0 = _runs(config, [0.0, 30.0, 45.0, 55.0, 70.0])
     still = _history([[0.0, 0.0], [0.0, 0.0]], [[0.7, 3.0], [1.1, 5.0]], [[0.1, 2.0], [3.0, 1.0]])
     gusty = np.array([gust_parameter_vector(p, still) for p in params])
-    steady = integrate_batch(rocket_compiled_system(), params, x0, 14.0, sample_interval=0.1)
+    steady = integrate_batch(_autonomous(), params, x0, 14.0, sample_interval=0.1)
     moving = integrate_batch(rocket_gust_compiled_system(2), gusty, x0, 14.0, sample_interval=0.1)
+    alone = integrate_batch(rocket_compiled_system(), params, x0, 14.0, sample_interval=0.1)
     assert 0 in steady.status and 1 in steady.status
+    assert rocket_compiled_system().time_dependent and not _autonomous().time_dependent
     _same(steady, moving)
+    _same(steady, alone)
 
 
 def test_a_constant_gust_is_a_shifted_mean_wind(config):
@@ -58,7 +69,7 @@ def test_a_constant_gust_is_a_shifted_mean_wind(config):
     shifted = params.copy()
     shifted[:, WY] += 5.0
     shifted[:, WZ] += -3.0
-    _same(integrate_batch(rocket_compiled_system(), shifted, x0, 14.0, sample_interval=0.1),
+    _same(integrate_batch(_autonomous(), shifted, x0, 14.0, sample_interval=0.1),
           integrate_batch(rocket_gust_compiled_system(1), gusty, x0, 14.0, sample_interval=0.1))
 
 
@@ -66,7 +77,7 @@ def test_the_right_hand_side_is_eq_17_in_the_wind_of_its_time(config):
     base = case_inputs.parameters_for(config, "FP2", wy2=12.0, wz2=-4.0, cm_alpha3=20.0)
     history = tb.realise(3, 9, sigma=2.0, length=tb.HIGH_ALTITUDE_SCALE, speed=base.speed)
     p = gust_parameter_vector(parameter_vector(base), history)
-    assert p.size == GUST_OFFSET + 1 + 6 * 48
+    assert p.size == GUST_OFFSET + 6 * 48
     rng = np.random.default_rng(2)
     for t in rng.uniform(0.0, 50.0, 20):
         x = np.concatenate([rng.uniform(-0.3, 0.3, 2), rng.uniform(-2, 2, 2)])
@@ -85,4 +96,5 @@ def test_a_gust_vector_needs_a_rocket_vector_and_two_components(config):
     with pytest.raises(ValueError, match="rocket vector of shape"):
         gust_parameter_vector(p[:-1], _history([[1.0], [1.0]], [[1.0], [1.0]], [[0.0], [0.0]]))
     assert isinstance(rocket_gust_compiled_system(1), CompiledSystem)
-    assert len(gust_parameter_names(48)) == GUST_OFFSET + 1 + 6 * 48
+    assert len(gust_parameter_names(48)) == GUST_OFFSET + 6 * 48
+    assert gust_parameter_names(0) == PARAMETER_NAMES

@@ -21,7 +21,7 @@ from dualspin.engine.variational import (variational_parameters, variational_sta
                                          variational_system)
 from dualspin.model import jacobian, rhs
 from dualspin.model.compiled import PARAMETER_NAMES, parameter_vector, rocket_jacobian_compiled
-from dualspin.studies.common import rocket_compiled_system, rocket_system
+from dualspin.studies.common import rocket_autonomous_system, rocket_compiled_system, rocket_system
 from systems import BAUTIN, BRUSSELATOR
 
 ROCKET = rocket_system()
@@ -166,8 +166,10 @@ def test_variational_system_is_the_model_s_and_keeps_an_on_disk_cache_key(fp1):
     """z = (x, vec Φ, y): x' = f, Φ' = J Φ, y' = J y + (f(p₊) − f(p₋))/(2h), against the
     NumPy model; built once per kernel pair, and tied to source files so that its driver
     can be loaded from Numba's cache in a later process."""
-    ext = variational_system(rocket_compiled_system(), rocket_jacobian_compiled)
-    assert variational_system(rocket_compiled_system(), rocket_jacobian_compiled) is ext
+    ext = variational_system(rocket_autonomous_system(), rocket_jacobian_compiled)
+    assert variational_system(rocket_autonomous_system(), rocket_jacobian_compiled) is ext
+    with pytest.raises(ValueError, match="depends on time"):
+        variational_system(rocket_compiled_system(), rocket_jacobian_compiled)
     assert driver_key(ext.rhs) is not None
     assert ext.dimension == 4 + 16 + 4 and ext.n_parameters == 3 * len(PARAMETER_NAMES) + 1
     rng = np.random.default_rng(3)
@@ -233,15 +235,18 @@ def test_the_compiled_counterpart_of_a_system_is_checked(fp1):
     base = dict(rhs=rhs, jacobian=jacobian, with_parameter=lambda p, n, v: p.replace(**{n: v}),
                 state_names=ROCKET.state_names)
     with pytest.raises(ValueError, match="without System.pack"):
-        System(**base, compiled=rocket_compiled_system(),
+        System(**base, compiled=rocket_autonomous_system(),
                jacobian_compiled=rocket_jacobian_compiled)
+    with pytest.raises(ValueError, match="its right-hand side depends on time"):
+        System(**base, compiled=rocket_compiled_system(),
+               jacobian_compiled=rocket_jacobian_compiled, pack=parameter_vector)
     with pytest.raises(ValueError, match="compiled.state_names"):
-        System(**{**base, "state_names": ("a", "b", "c", "d")}, compiled=rocket_compiled_system(),
+        System(**{**base, "state_names": ("a", "b", "c", "d")}, compiled=rocket_autonomous_system(),
                jacobian_compiled=rocket_jacobian_compiled, pack=parameter_vector)
     with pytest.raises(TypeError, match="jacobian_compiled"):
-        System(**base, compiled=rocket_compiled_system(), jacobian_compiled=jacobian,
+        System(**base, compiled=rocket_autonomous_system(), jacobian_compiled=jacobian,
                pack=parameter_vector)
-    short = System(**base, compiled=rocket_compiled_system(),
+    short = System(**base, compiled=rocket_autonomous_system(),
                    jacobian_compiled=rocket_jacobian_compiled,
                    pack=lambda p: parameter_vector(p)[:-1])
     with pytest.raises(ValueError, match=r"System.pack\(p\) has shape"):

@@ -33,7 +33,7 @@ class System:
         ``g(x) > 0`` (e.g. total angle of attack minus its bound).
     compiled, jacobian_compiled, pack:
         Optional compiled counterpart, all three or none: ``compiled`` the same ODE
-        as a :class:`~dualspin.engine.batch.CompiledSystem` (same state names),
+        as an autonomous :class:`~dualspin.engine.batch.CompiledSystem` (same state names),
         ``jacobian_compiled`` an ``@njit`` ``jac(x, p, out) -> None`` writing
         ``out[i, j] = ∂f_i/∂x_j`` into ``out`` (n, n), and ``pack(p) -> (m,)`` the
         parameter vector of ``p`` ordered as ``compiled.parameter_names``.  The
@@ -79,6 +79,10 @@ class System:
         from .batch import CompiledSystem
         if not isinstance(self.compiled, CompiledSystem):
             raise TypeError(f"System.compiled = {self.compiled!r}: must be a CompiledSystem")
+        if self.compiled.time_dependent:
+            raise ValueError("System.compiled: its right-hand side depends on time; the "
+                             "compiled counterpart of a System is autonomous, f(x, p), like "
+                             "the System (its variational equations need that)")
         if self.compiled.state_names != self.state_names:
             raise ValueError(f"System.compiled.state_names = {self.compiled.state_names!r}: must "
                              f"be the state names of the system, {self.state_names!r}")

@@ -36,7 +36,13 @@ What a model carries
   ``v`` names the parameters that reverse with the state, ``f(−x, R v) = −f(x, v)``
   with ``R`` negating them and the divergence function even, or returns None where
   ``v`` breaks the symmetry (the rocket: the transverse wind, while its canards are
-  undeflected); the threshold search then runs a problem and its reflection once.
+  undeflected); the threshold search then runs a problem and its reflection once;
+* optionally a forced form of its right-hand side, ``forced_rhs_compiled(t, x, p, out)``:
+  the ODE under a forcing that varies with time, whose coefficients follow the model's
+  own entries in ``p`` (the rocket's gusts, :mod:`dualspin.model.gusts`), and that is
+  ``rhs_compiled`` bit for bit on the model's vector alone.  The model's trajectories and
+  sections then run this one driver, forced or not; its periodic orbits (variational
+  equations) keep the autonomous ``rhs_compiled``.
 
 Units and display
 -----------------
@@ -118,6 +124,7 @@ class Model:
     equilibrium_guess: Callable[[Any], np.ndarray] | None = None
     closed_forms: Mapping[str, Callable[[Any, str], float]] = field(default_factory=dict)
     odd_parameters: Callable[[np.ndarray], tuple[str, ...] | None] | None = None
+    forced_rhs_compiled: Any = None
 
     def __post_init__(self):
         for key in ("parameters", "sections", "observables", "closed_forms"):

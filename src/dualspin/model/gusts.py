@@ -12,10 +12,13 @@ right-hand side :func:`rocket_gust_rhs_compiled` is eq. 17 in that wind
 engine's ``CompiledSystem(time_dependent=True)``.
 
 Its parameter vector is the rocket's (:data:`~dualspin.model.compiled.PARAMETER_NAMES`,
-the divergence bound last) followed by the number of cosines ``K`` per component and the
-``6K`` coefficients: ``a^y, ω^y, φ^y, a^z, ω^z, φ^z`` (:func:`gust_parameter_vector`), so
-that the divergence function and the sections of the steady rocket read it unchanged.
-With no gust (all ``a = 0``) the motion is the steady wind's, bit for bit.
+the divergence bound last) followed by the ``6K`` coefficients of ``K`` cosines per
+component: ``a^y, ω^y, φ^y, a^z, ω^z, φ^z`` (:func:`gust_parameter_vector`); ``K`` is read
+from the vector's length, so that the divergence function and the sections of the steady
+rocket read it unchanged, and the rocket's own vector (``K = 0``) is the steady wind,
+bit for bit (``w + 0.0 = w``).  This one right-hand side is therefore the rocket's
+trajectory driver for every study, steady or gusty (:attr:`dualspin.model.Model.forced_rhs_compiled`):
+a gust study compiles nothing new.
 """
 
 from __future__ import annotations
@@ -29,9 +32,10 @@ from .compiled import PARAMETER_NAMES, rocket_rhs_in_wind
 from .turbulence import GustHistory
 
 __all__ = ["GUST_OFFSET", "gust_parameter_names", "gust_parameter_vector",
-           "rocket_gust_rhs_compiled"]
+           "gust_parameter_vectors", "rocket_gust_rhs_compiled"]
 
-#: Index of ``K`` in a gust parameter vector: the rocket's parameters come first.
+#: Index of the first cosine coefficient in a gust parameter vector: the rocket's
+#: parameters come first.
 GUST_OFFSET = len(PARAMETER_NAMES)
 _WY = PARAMETER_NAMES.index("wy2")
 _WZ = PARAMETER_NAMES.index("wz2")
@@ -39,18 +43,18 @@ _WZ = PARAMETER_NAMES.index("wz2")
 
 def gust_parameter_names(terms: int) -> tuple[str, ...]:
     """The names of the entries of a gust parameter vector with ``terms`` cosines per
-    component: the rocket's, ``gust_terms``, then ``gust_<a|omega|phase>_<y|z>_<j>``."""
+    component: the rocket's, then ``gust_<a|omega|phase>_<y|z>_<j>``."""
     if not (isinstance(terms, int) and terms >= 0):
         raise ValueError(f"terms = {terms!r}: must be an integer >= 0")
     cosines = tuple(f"gust_{what}_{axis}_{j}" for axis in ("y", "z")
                     for what in ("a", "omega", "phase") for j in range(terms))
-    return PARAMETER_NAMES + ("gust_terms",) + cosines
+    return PARAMETER_NAMES + cosines
 
 
 def gust_parameter_vector(rocket: np.ndarray, history: GustHistory) -> np.ndarray:
     """The parameter vector of :func:`rocket_gust_rhs_compiled`: ``rocket`` (a packed
-    rocket vector, its wind the mean) followed by ``K`` and the history's cosines of
-    ``w_y2`` and ``w_z2``."""
+    rocket vector, its wind the mean) followed by the history's ``K`` cosines of ``w_y2``
+    and ``w_z2``."""
     rocket = np.asarray(rocket, dtype=float)
     if rocket.shape != (GUST_OFFSET,):
         raise ValueError(f"rocket vector of shape {rocket.shape}: must be ({GUST_OFFSET},), "
@@ -61,16 +65,27 @@ def gust_parameter_vector(rocket: np.ndarray, history: GustHistory) -> np.ndarra
                          "w_z2) with amplitude, frequency and phase alike")
     if not (np.all(np.isfinite(a)) and np.all(np.isfinite(w)) and np.all(np.isfinite(phi))):
         raise ValueError("gust history: amplitudes, frequencies and phases must be finite")
-    k = a.shape[1]
-    return np.concatenate([rocket, [float(k)], a[0], w[0], phi[0], a[1], w[1], phi[1]])
+    return np.concatenate([rocket, a[0], w[0], phi[0], a[1], w[1], phi[1]])
+
+
+def gust_parameter_vectors(rocket: np.ndarray, histories: GustHistory) -> np.ndarray:
+    """The vectors (N, m) of N histories realised together (arrays (N, 2, K), as
+    :func:`~dualspin.model.turbulence.realise_many` gives them) on one rocket vector:
+    row n is :func:`gust_parameter_vector` of history n, bit for bit."""
+    rocket = np.asarray(rocket, dtype=float)
+    a, w, phi = histories.amplitude, histories.frequency, histories.phase
+    if a.ndim != 3:
+        raise ValueError(f"histories of shape {a.shape}: must be (N, 2, K)")
+    return np.array([gust_parameter_vector(rocket, GustHistory(a[n], w[n], phi[n]))
+                     for n in range(a.shape[0])]).reshape(a.shape[0], -1)
 
 
 @njit
 def rocket_gust_rhs_compiled(t, x, p, out):
     """Write ``dx/dt`` at time ``t`` [s] of the rocket in the mean wind plus its gusts
     (module notes) into ``out``."""
-    k = int(p[GUST_OFFSET])
-    y = GUST_OFFSET + 1
+    k = (p.shape[0] - GUST_OFFSET) // 6
+    y = GUST_OFFSET
     z = y + 3 * k
     gy = 0.0
     gz = 0.0

@@ -18,6 +18,7 @@ bound.
 from __future__ import annotations
 
 from .base import Model, Quantity
+from .gusts import rocket_gust_rhs_compiled
 from .compiled import (PARAMETER_NAMES, parameter_vector, rocket_delta1_rate_compiled,
                        rocket_delta2_rate_compiled, rocket_divergence_compiled,
                        rocket_jacobian_compiled, rocket_rhs_compiled)
@@ -107,4 +108,5 @@ def rocket4_model() -> Model:
             "air_relative_aoa": (air_relative_angle_of_attack,
                                  "angle between the axis and the air-relative velocity", "rad"),
         },
-        bounded_states=("delta1", "delta2"), baseline=_calm, odd_parameters=_odd_parameters)
+        bounded_states=("delta1", "delta2"), baseline=_calm, odd_parameters=_odd_parameters,
+        forced_rhs_compiled=rocket_gust_rhs_compiled)

@@ -53,8 +53,8 @@ from ..model import DEFAULT_MODEL, Model, RocketParameters, load_model
 from . import outcomes
 from .outcomes import NOT_INTEGRATED, attrs
 
-__all__ = ["model_system", "model_compiled_system", "CaseModel", "case_model",
-           "rocket_system", "rocket_compiled_system", "ClaimSet", "wind_tag",
+__all__ = ["model_system", "model_compiled_system", "model_autonomous_system", "CaseModel", "case_model",
+           "rocket_system", "rocket_compiled_system", "rocket_autonomous_system", "ClaimSet", "wind_tag",
            "parameters_from_slice", "case_parameters", "sign_combinations", "parameter_grid",
            "attrs", "field_attrs", "STANDARD_NAMES", "time_attrs", "per_element_units",
            "TIME_UNITS", "NOT_INTEGRATED", "integrate_finite", "NOT_FOUND", "Equilibrium",
@@ -67,28 +67,40 @@ TIME_UNITS = "s since 2000-01-01 00:00:00"
 
 
 def model_compiled_system(model: Model) -> CompiledSystem:
-    """``model`` as a compiled system for batched integration.
+    """``model`` as a compiled system for batched integration: its trajectories and
+    sections.
 
     Its parameter vectors are ``model.pack(p, bound)``, the divergence bound inside them
     (last); the Lipschitz weights of the divergence function let the integrator skip
     evaluating it far from the bound (:mod:`dualspin.model.rocket4` derives the rocket's).
     It carries the model's Poincaré sections, so that its trajectories and all its
     sections run one compiled driver, and its point symmetry, with which the threshold
-    search runs a problem and its reflection once.
+    search runs a problem and its reflection once.  Where the model has a forced form
+    (``forced_rhs_compiled``, the rocket's gusts) that is the right-hand side, time
+    first: the model's own vectors give the unforced motion bit for bit, and a forced
+    study (:func:`rocket_gust_compiled_system`) runs the same driver.
     """
-    return CompiledSystem(rhs=model.rhs_compiled, state_names=model.state_names,
+    forced = model.forced_rhs_compiled is not None
+    return CompiledSystem(rhs=model.forced_rhs_compiled if forced else model.rhs_compiled,
+                          state_names=model.state_names,
                           parameter_names=model.vector_names,
                           divergence=model.divergence_compiled,
                           divergence_lipschitz=model.divergence_lipschitz,
                           sections=tuple(model.sections.values()),
-                          odd_parameters=model.odd_parameters)
+                          odd_parameters=model.odd_parameters, time_dependent=forced)
+
+
+def model_autonomous_system(model: Model) -> CompiledSystem:
+    """``model`` as an autonomous compiled system, ``rhs_compiled(x, p, out)``: the system
+    of its variational equations (periodic orbits), which need ``f`` free of time."""
+    return replace(model_compiled_system(model), rhs=model.rhs_compiled, time_dependent=False)
 
 
 def model_system(model: Model, divergence_bound: float) -> System:
     """``model`` as an engine system that diverges past ``divergence_bound`` (in the
     unit of its divergence function: rad of total angle of attack for the rocket).
 
-    It carries its compiled counterpart (:func:`model_compiled_system`, the compiled
+    It carries its compiled counterpart (:func:`model_autonomous_system`, the compiled
     Jacobian and ``pack``), with which the periodic-orbit analysis integrates the
     variational equations compiled.
     """
@@ -100,7 +112,7 @@ def model_system(model: Model, divergence_bound: float) -> System:
 
     return System(rhs=model.rhs, jacobian=model.jacobian, with_parameter=model.with_parameter,
                   state_names=model.state_names, divergence=divergence,
-                  compiled=model_compiled_system(model),
+                  compiled=model_autonomous_system(model),
                   jacobian_compiled=model.jacobian_compiled, pack=pack)
 
 
@@ -115,16 +127,21 @@ def rocket_compiled_system() -> CompiledSystem:
     return model_compiled_system(load_model(DEFAULT_MODEL))
 
 
+def rocket_autonomous_system() -> CompiledSystem:
+    """The rocket's angular motion as an autonomous compiled system
+    (:func:`model_autonomous_system`): the system of its variational equations."""
+    return model_autonomous_system(load_model(DEFAULT_MODEL))
+
+
 def rocket_gust_compiled_system(terms: int) -> CompiledSystem:
     """The rocket in a mean wind plus gusts of ``terms`` cosines per component
-    (:mod:`dualspin.model.gusts`): :func:`rocket_compiled_system` with the time-dependent
-    right-hand side and its parameter vector; no sections, and no point symmetry (a gust
-    history is not reversed with the wind)."""
-    from ..model.gusts import gust_parameter_names, rocket_gust_rhs_compiled
+    (:mod:`dualspin.model.gusts`): :func:`rocket_compiled_system` (the same driver) with
+    the gust parameter vector's names, and no point symmetry (a gust history is not
+    reversed with the wind)."""
+    from ..model.gusts import gust_parameter_names
 
-    return replace(rocket_compiled_system(), rhs=rocket_gust_rhs_compiled, time_dependent=True,
-                   parameter_names=gust_parameter_names(terms), odd_parameters=None,
-                   sections=())
+    return replace(rocket_compiled_system(), parameter_names=gust_parameter_names(terms),
+                   odd_parameters=None)
 
 
 @dataclass(frozen=True)

@@ -156,7 +156,7 @@ def warm_up(name: str) -> WarmUp:
     from ..engine import batch
 
     from ..model.catalog import load_model
-    from .common import model_compiled_system
+    from .common import model_autonomous_system, model_compiled_system
 
     kernel = KERNELS[name]
     model = load_model(kernel.model)
@@ -164,7 +164,7 @@ def warm_up(name: str) -> WarmUp:
     if kernel.variational:
         from ..engine.variational import variational_system
 
-        system = variational_system(system, model.jacobian_compiled)
+        system = variational_system(model_autonomous_system(model), model.jacobian_compiled)
     # A section, if the model has one: the driver is the same for all and for none.
     section = next(iter(model.sections.values()), None) if not kernel.variational else None
     records = _KernelRecords()
