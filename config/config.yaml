@@ -326,6 +326,36 @@ studies:
                         vary: {parameter: wy2, start: 0.0, stop: 50.0, step: 10.0, unit: m s-1},
                         phases: 2, amplitude: {upper: 25.0, tolerance: 0.02, unit: deg}}
 
+  # Beyond the paper: the probability that the motion diverges within end_time in a mean
+  # wind plus Dryden turbulence (MIL-F-8785C, docs/turbulence.md), with Wilson 95 %
+  # intervals. Per trajectory, the critical mean wind is bracketed by bisection; the
+  # trajectories per point follow from target_width (the widest interval allowed), and the
+  # runs are split into `chunks` jobs merged by one more (each trajectory's gusts come from
+  # (seed, index) alone: the merged result does not depend on the chunking). end_time is the
+  # one at which the section 4.4 thresholds of m_z2 = 30 converge (14 s), so that at sigma = 0
+  # the critical mean wind is that threshold: the consistency rows. Those of m_zz2 = -25
+  # converge only after 224-896 s; within 14 s that rocket does not diverge below 60 m/s.
+  # Coarse here (target_width 0.4: 21 trajectories; sigma 0 and severe); config/full.yaml
+  # gives the full resolution.
+  monte_carlo:
+    end_time: {value: 14.0, unit: s}
+    target_width: 0.4
+    seed: 20250675
+    chunks: 2
+    levels: [0.01, 0.5]
+    mean_wind: {start: 0.0, stop: 60.0, step: 0.5, unit: m s-1}
+    search: {lower: 0.0, upper: 120.0, tolerance: 0.1, unit: m s-1}
+    turbulence: {terms: 24, u_min: 0.01, u_max: 30.0}
+    cases:
+      fp2_mz2_30: {feature_point: FP2, figure: monte_carlo, altitude: {value: 13000.0, unit: m},
+                   fixed: {cm_alpha3: {value: 30.0, unit: rad-3}},
+                   sigma: {values: [0.0, severe], unit: m s-1},
+                   claims: {wy: consistency.monte_carlo.wy.mz2_30, wz: consistency.monte_carlo.wz.mz2_30},
+                   against: {wy: thr.wy.mz2_30, wz: thr.wz.mz2_30}}
+      fp2_mzz2_m25: {feature_point: FP2, figure: monte_carlo, altitude: {value: 13000.0, unit: m},
+                     fixed: {cm_q3: {value: -25.0, unit: rad-2}},
+                     sigma: {values: [0.0, severe], unit: m s-1}}
+
   # Beyond the paper: McCoy's classical stability factors Sg = P^2/(4M) and Sd = 2T/H of the
   # undisturbed flight (no wind) at every feature point and along the density, and the
   # stability boundary 1/Sg = Sd(2 - Sd) against the Hopf point (docs/linear_theory.md).

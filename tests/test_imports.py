@@ -63,7 +63,8 @@ def test_one_study_imports_its_own_module_only():
     names, function, studies, matplotlib = out["result"]
     assert names == ["phase_trajectories", "equilibrium_branch", "eigenvalues", "calibration",
                      "projection_sequence", "threshold", "hopf", "critical_trajectory",
-                     "stability_factors", "wind_direction", "boundary", "disturbance"]
+                     "stability_factors", "wind_direction", "boundary", "disturbance",
+                     "monte_carlo"]
     assert function == "equilibrium_eigenvalues"
     # the catalog reads the other studies' declarations from their source, not by import
     assert studies == ["dualspin.studies.catalog", "dualspin.studies.common",

@@ -32,7 +32,8 @@ def test_a_declaration_is_read_without_importing_its_module(tmp_path):
 
 @pytest.mark.parametrize("declaration, message", [
     ({k: v for k, v in DECL.items() if k != "title"}, r"with the keys \['name', 'runs', "),
-    (dict(DECL, colour="red"), r"and optionally \['setting_units', 'integrates', 'slice', 'schema'\]"),
+    (dict(DECL, colour="red"),
+     r"and optionally \['setting_units', 'integrates', 'slice', 'schema', 'merges'\]"),
     (dict(DECL, setting_units={"duration": 7}), "'setting_units' must map setting names"),
     (dict(DECL, title="  "), r"\['title'\] must be non-empty strings"),
     (dict(DECL, order="first"), r"\['order'\] must be a number"),

@@ -3,6 +3,8 @@
     dualspin validate-config config/config.yaml
     dualspin run STUDY CASE --config config/config.yaml --out results/STUDY/CASE.nc
     dualspin run STUDY CASE --slice SLICE.json --out ...      (what the rules use)
+    dualspin run monte_carlo CASE --chunk 2/4 --slice ... --out PART.nc   (one chunk)
+    dualspin merge monte_carlo CASE --slice ... --out results/monte_carlo/CASE.nc PART.nc ...
     dualspin reproduction --out results/reproduction.csv results/**/*.nc
     dualspin check-reproduction results/reproduction.csv [--strict]
     dualspin figure fig3|fig4 --out reports/figures/fig3 FILE.nc ...
@@ -135,31 +137,92 @@ def _done(args, what: str) -> None:
     print(line, flush=True)
 
 
-def cmd_run(args) -> None:
+def _chunk(args, study) -> tuple[int, int] | None:
+    """``--chunk K/N`` as (K − 1, N), checked against the study (chunked or not)."""
     from . import case_inputs
-    from .io import write_dataset
+
+    if args.chunk is None:
+        return None
+    if not study.merges:
+        raise case_inputs.ConfigError(f"--chunk {args.chunk}: study {args.study!r} is not split "
+                                      "into chunks")
+    try:
+        k, n = (int(part) for part in args.chunk.split("/"))
+    except ValueError:
+        k = n = 0
+    if not 1 <= k <= n:
+        raise case_inputs.ConfigError(f"--chunk {args.chunk!r}: must be K/N with 1 <= K <= N")
+    return k - 1, n
+
+
+def _study(args):
+    from . import case_inputs
     from .studies import STUDY_FUNCTIONS
     from .studies.catalog import study_catalog
 
     if args.study not in STUDY_FUNCTIONS:
         raise case_inputs.ConfigError(f"study {args.study!r}: must be one of {sorted(STUDY_FUNCTIONS)}")
+    return study_catalog()[args.study]
+
+
+def cmd_run(args) -> None:
+    from . import case_inputs
+    from .io import write_dataset
+    from .studies import STUDY_FUNCTIONS
+
+    study = _study(args)
+    chunk = _chunk(args, study)
     slice_ = _load_slice(args)
     func = STUDY_FUNCTIONS[args.study]
     label = _label(args)
     wanted = args.progress_bar
-    total = _trajectory_seconds(slice_) if wanted else None
+    total = _trajectory_seconds(slice_) if wanted and chunk is None else None
     log.info("%s: start", label)
     with console.ProgressBar(label, total, enabled=wanted) as bar:
         def progress(msg: str) -> None:
             log.info("%s: %s", label, msg)
             bar.message(msg)
 
-        ds = func(slice_, progress=progress)
-    write_dataset(ds, args.out, title=study_catalog()[args.study].title,
+        ds = (func(slice_, progress=progress) if chunk is None
+              else func(slice_, progress=progress, chunk=chunk))
+    part = "" if chunk is None else f" --chunk {chunk[0] + 1}/{chunk[1]}"
+    write_dataset(ds, args.out, title=study.title,
                   config_sha256=case_inputs.slice_sha256(slice_),
-                  command=f"dualspin run {args.study} {args.case}")
+                  command=f"dualspin run {args.study} {args.case}{part}")
     log.info("%s: wrote %s", label, args.out)
-    _done(args, console.result_summary(ds))
+    _done(args, console.result_summary(ds) if chunk is None
+          else f"{args.out}, chunk {chunk[0] + 1} of {chunk[1]}")
+
+
+def cmd_merge(args) -> None:
+    """Merge the chunks of a chunked study's case into its result."""
+    import importlib
+
+    from . import case_inputs
+    from .io import read_dataset, write_dataset
+    from .io.errors import InputError
+
+    study = _study(args)
+    if not study.merges:
+        raise case_inputs.ConfigError(f"study {args.study!r}: is not split into chunks (nothing "
+                                      "to merge)")
+    slice_ = _load_slice(args)
+    sha = case_inputs.slice_sha256(slice_)
+    parts = []
+    for path in args.inputs:
+        ds = read_dataset(path)
+        if ds.attrs.get("config_sha256") != sha:
+            raise InputError(f"{path}: a chunk of another configuration (config_sha256 "
+                             f"{ds.attrs.get('config_sha256')!r}, this slice's is {sha!r})")
+        parts.append(ds)
+    merge = getattr(importlib.import_module(study.module), study.merges)
+    try:
+        ds = merge(slice_, parts, progress=lambda msg: log.info("%s: %s", _label(args), msg))
+    except ValueError as exc:
+        raise InputError(f"merge {args.study}/{args.case}: {exc}") from None
+    write_dataset(ds, args.out, title=study.title, config_sha256=sha,
+                  command=f"dualspin merge {args.study} {args.case}")
+    _done(args, console.result_summary(ds) + f" (from {len(parts)} chunks)")
 
 
 def cmd_reproduction(args) -> None:
@@ -388,7 +451,22 @@ def build_parser() -> argparse.ArgumentParser:
                         "when standard error is a terminal and there is no --log)")
     p.add_argument("--no-progress", dest="progress", action="store_false",
                    help="never show the progress bar")
+    p.add_argument("--chunk", metavar="K/N",
+                   help="a chunked study only: run its K-th of N parts (1 <= K <= N), for "
+                        "`dualspin merge`")
     p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("merge", parents=[logged],
+                       help="merge the chunks of a chunked study's case (monte_carlo)")
+    p.add_argument("study", help="the study")
+    p.add_argument("case", help="its case")
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--config", help="YAML configuration file")
+    src.add_argument("--slice", help="configuration slice: JSON text or a JSON file")
+    p.add_argument("--schema", help="JSON schema (default: workflow/schemas/config.schema.yaml)")
+    p.add_argument("--out", required=True, help="NetCDF file to write")
+    p.add_argument("inputs", nargs="+", help="the chunks (NetCDF, from `dualspin run --chunk`)")
+    p.set_defaults(func=cmd_merge)
 
     p = sub.add_parser("reproduction", parents=[logged],
                        help="build the reproduction table from study outputs",
@@ -453,7 +531,10 @@ def build_parser() -> argparse.ArgumentParser:
 def _label(args) -> str:
     """How the command names itself on the console: ``study/case``, a figure's name, ..."""
     if args.command == "run":
-        return f"{args.study}/{args.case}"
+        chunk = f" {args.chunk}" if getattr(args, "chunk", None) else ""
+        return f"{args.study}/{args.case}{chunk}"
+    if args.command == "merge":
+        return f"merge {args.study}/{args.case}"
     if args.command == "figure":
         return args.name
     if args.command == "kernels":

@@ -436,11 +436,26 @@ def _disturbance(config, block, case, spec) -> CaseCost:
                     f"{k:g} amplitude searches of {t_end:g}-s runs")
 
 
+def _monte_carlo(config, block, case, spec) -> CaseCost:
+    sr = block["search"]
+    z = 1.959963984540054           # dualspin.engine.probability.Z95, without importing SciPy
+    n = max(1.0, math.ceil(z * z * (1.0 / block["target_width"] ** 2 - 1.0)))
+    sigmas = spec["sigma"]["values"]
+    calm = sum(1 for s in sigmas if not isinstance(s, str) and float(s) == 0.0)
+    # sigma = 0: every trajectory is the same, searched once per axis and chunk
+    problems = 2.0 * (n * (len(sigmas) - calm) + calm * block.get("chunks", 1))
+    t_end = setting(block, spec, "end_time")
+    runs, sec = _searches(problems, sr["lower"], sr["upper"], sr["tolerance"], [t_end])
+    return CaseCost("monte_carlo", case, runs, sec, 0.0, 0.0, 0.0, _batch_bytes(2.0 * n),
+                    f"{n:g} trajectories x {len(sigmas)} intensities x 2 axes, each a "
+                    f"bisection of {t_end:g}-s runs")
+
+
 _STUDIES = {"phase_trajectories": _phase, "equilibrium_branch": _equilibrium,
             "projection_sequence": _sequence, "threshold": _threshold, "hopf": _hopf,
             "critical_trajectory": _critical, "stability_factors": _stability_factors,
             "wind_direction": _wind_direction, "boundary": _boundary,
-            "disturbance": _disturbance}
+            "disturbance": _disturbance, "monte_carlo": _monte_carlo}
 
 
 def estimate(config: dict) -> ConfigCost:

@@ -79,7 +79,7 @@ from dualspin.figures import FIGURES
 from dualspin.figures.catalog import figure_catalog
 from dualspin.io import atomic_path, code_version
 from dualspin.studies import STUDY_FUNCTIONS
-from dualspin.studies.catalog import case_modules
+from dualspin.studies.catalog import case_modules, study_catalog
 from dualspin.studies.kernels import KERNELS, kernels_for
 
 SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
@@ -122,9 +122,30 @@ def run_config():
 _run_config = run_config()
 config.clear()
 config.update(_run_config)
-# The configuration is valid: spawn the job server (above) while the rest is read.
-if not _only_reads():
+# The configuration is valid: spawn the job server (above) while the rest is read; not in
+# the Snakemake that a cluster job runs inside its allocation (not the main process).
+if workflow.is_main_process and not _only_reads():
     spawn_job_server()
+
+
+# Studies whose cases run as chunk jobs and a merge (their declaration names a merge).
+CHUNKED_STUDIES = [name for name, decl in study_catalog().items() if decl.merges]
+PLAIN_STUDIES = [name for name in STUDY_FUNCTIONS if name not in CHUNKED_STUDIES]
+
+
+def chunk_count(study, case):
+    """The number of chunk jobs of a case: its ``chunks``, else the study's."""
+    block = config["studies"][study]
+    return int(block["cases"][case].get("chunks", block.get("chunks", 1)))
+
+
+def chunk_outputs(wildcards):
+    """The chunk files a merge job reads, in chunk order."""
+    n = chunk_count(wildcards.chunked, wildcards.case)
+    return [
+        f"results/chunks/{wildcards.chunked}/{wildcards.case}/{k}-of-{n}.nc"
+        for k in range(1, n + 1)
+    ]
 
 
 def cases(study):
@@ -186,7 +207,16 @@ def write_slice(study, case):
 
 def slice_input(wildcards):
     """The slice file a job reads (in a dry run only once it exists)."""
-    path = slice_path(wildcards.study, wildcards.case)
+    return _slice_file(wildcards.study, wildcards.case)
+
+
+def slice_input_chunked(wildcards):
+    """The slice file of a chunk or merge job."""
+    return _slice_file(wildcards.chunked, wildcards.case)
+
+
+def _slice_file(study, case):
+    path = slice_path(study, case)
     return [path] if WRITES_SLICES or Path(path).is_file() else []
 
 
@@ -241,8 +271,17 @@ def case_spec(study, case):
 
 def kernel_stamps(wildcards):
     """The stamps of the drivers a study job integrates with."""
-    spec = case_spec(wildcards.study, wildcards.case)
-    return [kernel_stamp(name) for name in kernels_for(wildcards.study, spec)]
+    return _stamps(wildcards.study, wildcards.case)
+
+
+def kernel_stamps_chunked(wildcards):
+    """The stamps of the drivers a chunk job integrates with."""
+    return _stamps(wildcards.chunked, wildcards.case)
+
+
+def _stamps(study, case):
+    spec = case_spec(study, case)
+    return [kernel_stamp(name) for name in kernels_for(study, spec)]
 
 
 def remove_stale_stamps():
@@ -281,6 +320,12 @@ def _estimated_seconds():
 def study_priority(wildcards):
     """1 + the estimated wall time of the job [s] (0 for a study the estimate omits)."""
     return 1.0 + _estimated_seconds().get((wildcards.study, wildcards.case), 0.0)
+
+
+def chunk_priority(wildcards):
+    """A chunk job's share of its case's estimated wall time, as :func:`study_priority`."""
+    seconds = _estimated_seconds().get((wildcards.chunked, wildcards.case), 0.0)
+    return 1.0 + seconds / max(1, int(wildcards.chunks))
 
 
 def kernel_priority(wildcards):

@@ -6,7 +6,10 @@
 
 
 wildcard_constraints:
-    study="|".join(STUDY_FUNCTIONS),
+    study="|".join(PLAIN_STUDIES),
+    chunked="|".join(CHUNKED_STUDIES) or "(?!)",
+    chunk="[0-9]+",
+    chunks="[0-9]+",
     case="[A-Za-z0-9][A-Za-z0-9_-]*",
     kernel="|".join(KERNELS),
     code="[0-9a-f]+",
@@ -49,3 +52,45 @@ rule run_study:
     shell:
         "NUMBA_NUM_THREADS={threads} dualspin run {wildcards.study} {wildcards.case} "
         "--slice {params.slice} --out {output} --log {log}"
+
+
+# A chunked study (monte_carlo): each case is `chunks` jobs (the study's setting), each a
+# range of its trajectories, and one merge job. A chunk's file name carries its number
+# and the count, so a new count makes new chunks; each trajectory depends on its index
+# alone, so the merged result is the same whatever the count, and a failed chunk reruns
+# alone. Under a cluster executor each chunk is a cluster job of its own.
+rule run_chunk:
+    input:
+        slice=slice_input_chunked,
+        kernels=kernel_stamps_chunked,
+    output:
+        "results/chunks/{chunked}/{case}/{chunk}-of-{chunks}.nc",
+    log:
+        "results/logs/chunks/{chunked}/{case}/{chunk}-of-{chunks}.log",
+    priority: chunk_priority
+    threads: 1
+    params:
+        slice=lambda wc: slice_path(wc.chunked, wc.case),
+        config_sha256=lambda wc: slice_sha256(wc.chunked, wc.case),
+        code=lambda wc: study_code(wc.chunked, wc.case),
+    shell:
+        "NUMBA_NUM_THREADS={threads} dualspin run {wildcards.chunked} {wildcards.case} "
+        "--chunk {wildcards.chunk}/{wildcards.chunks} --slice {params.slice} "
+        "--out {output} --log {log}"
+
+
+rule merge_chunks:
+    input:
+        slice=slice_input_chunked,
+        chunks=chunk_outputs,
+    output:
+        "results/{chunked}/{case}.nc",
+    log:
+        "results/logs/{chunked}/{case}.log",
+    threads: 1
+    params:
+        slice=lambda wc: slice_path(wc.chunked, wc.case),
+        code=lambda wc: study_code(wc.chunked, wc.case),
+    shell:
+        "dualspin merge {wildcards.chunked} {wildcards.case} --slice {params.slice} "
+        "--out {output} --log {log} {input.chunks}"

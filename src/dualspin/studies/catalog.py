@@ -28,7 +28,11 @@ lists the compiled drivers its cases integrate with, of their model: ``trajector
 ``variational`` (the variational equations); :mod:`dualspin.studies.kernels` compiles
 them before the study's jobs start.  ``slice`` says which feature points a case's job
 reads: ``"case"`` (the default) those its case names (``feature_point`` and a
-comparison's), ``"all"`` every one.  ``schema`` is the study's block of the configuration: its
+comparison's), ``"all"`` every one.  ``merges`` (optional) names the function that merges a case's
+chunks: such a study's function takes ``chunk=(k, N)`` and then returns the k-th of N
+parts of the case, which ``merges(slice, parts)`` combines into the case's result; the
+workflow runs each part as a job of its own (``chunks`` in the study's block) and the
+merge as another.  ``schema`` is the study's block of the configuration: its
 settings (each a JSON schema; ``$ref`` names the definitions of
 ``dualspin/data/config.schema.yaml``), which of them are required, and the keys of one
 case (``required`` and ``properties``: the case's settings, overrides and claims).
@@ -61,7 +65,7 @@ __all__ = ["StudyDeclaration", "DECLARATION_NAME", "read_study_declaration", "st
 DECLARATION_NAME = "STUDY_DECLARATION"
 
 _FIELDS = ("name", "runs", "order", "title")
-_OPTIONAL = ("setting_units", "integrates", "slice", "schema")
+_OPTIONAL = ("setting_units", "integrates", "slice", "schema", "merges")
 _SLICES = ("case", "all")
 #: The block of a study that declares no schema: any mapping with cases.
 _ANY_BLOCK = {"settings": {}, "required": [], "case": {"required": [], "properties": {}},
@@ -82,6 +86,7 @@ class StudyDeclaration:
     integrates: tuple[str, ...] = ()   # the kinds of compiled driver its cases use
     slice: str = "case"                # which feature points a case's job reads
     schema: Mapping = field(default_factory=lambda: MappingProxyType(_ANY_BLOCK))
+    merges: str = ""                   # the function merging its chunks ("": not chunked)
 
     def block_schema(self) -> dict:
         """The JSON schema of the study's configuration block (module notes); a study
@@ -129,9 +134,13 @@ def read_study_declaration(path: str | Path, module: str) -> StudyDeclaration | 
     if text or not isinstance(value["order"], int | float):
         raise ValueError(f"{path}: {DECLARATION_NAME}: {text or ['order']} must be "
                          f"{'non-empty strings' if text else 'a number'}, got {value!r}")
+    merges = value.get("merges", "")
+    if not isinstance(merges, str):
+        raise ValueError(f"{path}: {DECLARATION_NAME}: 'merges' must name a function of the "
+                         f"module, got {merges!r}")
     return StudyDeclaration(value["name"], module, value["runs"], float(value["order"]),
                             " ".join(value["title"].split()), MappingProxyType(dict(units)),
-                            tuple(kinds), value.get("slice", "case"), schema)
+                            tuple(kinds), value.get("slice", "case"), schema, merges)
 
 
 def _is_block(schema) -> bool:
