@@ -96,3 +96,38 @@ def test_a_drivers_code_is_part_of_the_code_of_every_study_using_it():
 def test_an_unknown_driver_is_named_with_the_known_ones():
     with pytest.raises(KeyError, match="kernel 'nope': must be one of rocket4, "):
         warm_up("nope")
+
+
+def test_loading_the_cached_drivers_compiles_none_and_keeps_the_process_safe_to_fork():
+    """What the job server does before it forks its jobs: the drivers that the on-disk
+    cache holds are loaded (the rocket's, warmed up first in another process), one that
+    it does not hold raises NotCached instead of compiling, and Numba's threading layer
+    is not launched (its worker threads would not survive a fork)."""
+    import subprocess
+    import sys
+
+    subprocess.run([sys.executable, "-c", "from dualspin.studies.kernels import warm_up; "
+                    "warm_up('rocket4')"], check=True, capture_output=True)
+    script = (
+        "import numpy as np\n"
+        "from numba import njit\n"
+        "import numba.np.ufunc.parallel as parallel\n"
+        "from dualspin.engine.batch import CompiledSystem, NotCached, cached_only, "
+        "integrate_batch\n"
+        "from dualspin.studies.kernels import load_cached\n"
+        "loaded = [w.name for w in load_cached(['rocket4'])]\n"
+        "@njit\n"
+        "def never_compiled(x, p, out):\n"
+        "    out[0] = -p[0] * x[0]\n"
+        "system = CompiledSystem(rhs=never_compiled, state_names=('x',), "
+        "parameter_names=('k',))\n"
+        "try:\n"
+        "    with cached_only():\n"
+        "        integrate_batch(system, np.ones(1), np.ones(1), 1.0)\n"
+        "    refused = False\n"
+        "except NotCached:\n"
+        "    refused = True\n"
+        "print(loaded, refused, parallel._is_initialized)\n")
+    out = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True,
+                         text=True).stdout.strip().splitlines()[-1]
+    assert out == "['rocket4'] True False"

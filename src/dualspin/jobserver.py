@@ -301,6 +301,19 @@ def preload() -> None:
     cpu_target.target_context.refresh()
 
 
+def load_drivers(names=None) -> None:
+    """Load the integration drivers that Numba's on-disk cache holds (all, or ``names``),
+    so that the jobs forked later find them in memory; say which and how long it took.
+    Never compiles (a driver not cached yet is compiled by its ``dualspin kernels`` job,
+    and loaded here when that job has finished: :func:`_reap`)."""
+    from .studies.kernels import load_cached
+
+    start = time.monotonic()
+    loaded = [w.name for w in load_cached(names)]
+    if loaded:
+        _say(f"loaded the drivers {', '.join(loaded)} ({time.monotonic() - start:.1f} s)")
+
+
 def _import_time_environment(env: dict[str, str]) -> dict[str, str]:
     return {k: v for k, v in env.items()
             if k.startswith(IMPORT_TIME_PREFIXES) and k not in CHILD_VARIABLES}
@@ -402,6 +415,8 @@ def serve(path: str, parent: int | None = None, idle: float = IDLE_SECONDS,
     """
     command = command_function(entry)
     preload()
+    if entry == COMMAND_ENTRY:
+        load_drivers()
     wake_r, wake_w = os.pipe()
     os.set_blocking(wake_w, False)
     stopping = []
@@ -425,7 +440,7 @@ def serve(path: str, parent: int | None = None, idle: float = IDLE_SECONDS,
             ready, _, _ = select.select([listener, wake_r], [], [], 1.0)
             if wake_r in ready:
                 os.read(wake_r, 4096)
-            _reap(children)
+            _reap(children, loads=entry == COMMAND_ENTRY)
             if listener not in ready:
                 continue
             conn, _ = listener.accept()
@@ -485,8 +500,9 @@ def serve(path: str, parent: int | None = None, idle: float = IDLE_SECONDS,
             time.sleep(0.05)
 
 
-def _reap(children: dict[int, tuple[socket.socket, float, str]]) -> None:
-    """Send each finished child's exit status to its command."""
+def _reap(children: dict[int, tuple[socket.socket, float, str]], loads: bool = False) -> None:
+    """Send each finished child's exit status to its command; with ``loads``, load the
+    driver a ``dualspin kernels NAME`` job has just compiled or loaded."""
     while children:
         try:
             pid, wait_status = os.waitpid(-1, os.WNOHANG)
@@ -501,6 +517,9 @@ def _reap(children: dict[int, tuple[socket.socket, float, str]]) -> None:
             _send(conn, {"status": status})
             conn.close()
             _say(f"process {pid}: exit status {status} after {time.monotonic() - started:.1f} s")
+            words = _command.split()
+            if loads and status == 0 and words[1:2] == ["kernels"] and len(words) > 2:
+                load_drivers([words[2]])
 
 
 def _say(message: str) -> None:

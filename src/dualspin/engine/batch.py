@@ -95,6 +95,7 @@ import os
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
+from contextlib import contextmanager
 from dataclasses import dataclass
 from numbers import Integral, Real
 from typing import Any, Callable
@@ -108,7 +109,7 @@ from . import _dop853
 from ._dop853 import STATUS_DIVERGED, STATUS_FAILED, STATUS_OK
 
 __all__ = ["CompiledSystem", "BatchSolution", "integrate_batch", "sample_grid", "STATUS_OK",
-           "STATUS_DIVERGED", "STATUS_FAILED"]
+           "STATUS_DIVERGED", "STATUS_FAILED", "NotCached", "cached_only"]
 
 _EPS = float(np.finfo(float).eps)
 _MIN_RTOL = 100.0 * _EPS   # SciPy's floor on rtol: below it the step control is noise
@@ -321,6 +322,26 @@ def _cached_on_disk(dispatcher, signature) -> bool | None:
         return None
 
 
+class NotCached(RuntimeError):
+    """A driver would have to be compiled where :func:`cached_only` allows loading only."""
+
+
+_CACHED_ONLY = threading.local()
+
+
+@contextmanager
+def cached_only():
+    """Within the block, a driver that Numba's on-disk cache does not hold is not
+    compiled: its first call raises :class:`NotCached` instead (in this thread).  For a
+    process that loads what is ready and must not spend seconds compiling."""
+    before = getattr(_CACHED_ONLY, "on", False)
+    _CACHED_ONLY.on = True
+    try:
+        yield
+    finally:
+        _CACHED_ONLY.on = before
+
+
 class _WatchedDriver:
     """A compiled driver that says when it compiles and how many trajectories it has run."""
 
@@ -349,6 +370,8 @@ class _WatchedDriver:
 
     def _compile(self, signature) -> None:
         cached = _cached_on_disk(self.dispatcher, signature) if self.disk_cached else False
+        if cached is not True and getattr(_CACHED_ONLY, "on", False):
+            raise NotCached(f"integration kernels for {self.label}: not in the on-disk cache")
         if cached is False:
             where = ("once per machine" if self.disk_cached
                      else "in every process (its functions cannot be cached on disk)")
@@ -508,7 +531,10 @@ def integrate_batch(system: CompiledSystem, params, x0, t_end: float, *,
                                      system.divergence_lipschitz is not None else np.zeros(n))
     if N:
         driver, section_index = _driver_for(system, section)
-        threads = numba.get_num_threads()
+        # One trajectory is one block: not asking Numba its thread count then keeps its
+        # threading layer unlaunched (a process that forks, the job server, loads the
+        # drivers so).
+        threads = numba.get_num_threads() if N > 1 else 1
         for start in range(0, N, chunk_size):
             stop = min(start + chunk_size, N)
             count = stop - start

@@ -37,7 +37,7 @@ from ..model.catalog import DEFAULT_MODEL, model_catalog
 from .catalog import study_catalog
 
 __all__ = ["Kernel", "KERNELS", "INTEGRATES", "kernels_for", "warm_up", "WarmUp",
-           "WARM_UP_TIME"]
+           "WARM_UP_TIME", "load_cached"]
 
 #: Simulated time of a warm-up trajectory [s]: a few steps, enough to run every kernel.
 WARM_UP_TIME = 1e-3
@@ -182,3 +182,24 @@ def warm_up(name: str) -> WarmUp:
         batch.log.setLevel(level)
     how = records.records[-1].kernels if records.records else "ready"
     return WarmUp(name, how, time.perf_counter() - start)
+
+
+def load_cached(names=None) -> list[WarmUp]:
+    """Load into this process every driver of ``names`` (default: all of :data:`KERNELS`)
+    that Numba's on-disk cache holds, compiling none (:func:`dualspin.engine.batch.cached_only`).
+
+    The job server does this before it forks its jobs, which then find their drivers in
+    memory instead of each loading its own from disk (0.3–0.5 s a job).  The warm-ups
+    integrate one trajectory, on the calling thread: Numba's threading layer is not
+    launched, so the process stays safe to fork.
+    """
+    from ..engine.batch import NotCached, cached_only
+
+    done = []
+    for name in (KERNELS if names is None else names):
+        with cached_only():
+            try:
+                done.append(warm_up(name))
+            except NotCached:
+                continue
+    return done
