@@ -335,16 +335,16 @@ studies:
   # one at which the section 4.4 thresholds of m_z2 = 30 converge (14 s), so that at sigma = 0
   # the critical mean wind is that threshold: the consistency rows. Those of m_zz2 = -25
   # converge only after 224-896 s; within 14 s that rocket does not diverge below 60 m/s.
-  # Coarse here (target_width 0.4: 21 trajectories; sigma 0 and severe); config/full.yaml
-  # gives the full resolution.
+  # Coarse here (target_width 0.5: 12 trajectories; sigma 0 and severe; brackets of
+  # 0.25 m/s); config/full.yaml gives the full resolution.
   monte_carlo:
     end_time: {value: 14.0, unit: s}
-    target_width: 0.4
+    target_width: 0.5
     seed: 20250675
     chunks: 2
     levels: [0.01, 0.5]
     mean_wind: {start: 0.0, stop: 60.0, step: 0.5, unit: m s-1}
-    search: {lower: 0.0, upper: 120.0, tolerance: 0.1, unit: m s-1}
+    search: {lower: 0.0, upper: 120.0, tolerance: 0.25, unit: m s-1}
     turbulence: {terms: 24, u_min: 0.01, u_max: 30.0}
     cases:
       fp2_mz2_30: {feature_point: FP2, figure: monte_carlo, altitude: {value: 13000.0, unit: m},

@@ -76,7 +76,9 @@ def small(config):
     c = edited(config, (("studies", "monte_carlo", "target_width"), 0.6),
                (("studies", "monte_carlo", "end_time"), {"value": 7.0, "unit": "s"}),
                (("studies", "monte_carlo", "search"),
-                {"lower": 20.0, "upper": 80.0, "tolerance": 0.2, "unit": "m s-1"}))
+                {"lower": 20.0, "upper": 80.0, "tolerance": 0.2, "unit": "m s-1"}),
+               (("studies", "monte_carlo", "mean_wind"),
+                {"start": 20.0, "stop": 80.0, "step": 0.5, "unit": "m s-1"}))
     return case_inputs.case_slice(validate(c), "monte_carlo", CASE)
 
 
@@ -158,6 +160,9 @@ def test_intensities_must_differ_and_a_chunk_needs_a_chunked_study(config, tmp_p
     c = edited(config, (("studies", "monte_carlo", "cases", CASE, "sigma", "values"),
                         [0.0, 0.0]))
     with pytest.raises(case_inputs.ConfigError, match="the intensities must differ"):
+        monte_carlo_study(case_inputs.case_slice(validate(c), "monte_carlo", CASE))
+    c = edited(config, (("studies", "monte_carlo", "search", "lower"), 10.0))
+    with pytest.raises(case_inputs.ConfigError, match="the search must cover the grid"):
         monte_carlo_study(case_inputs.case_slice(validate(c), "monte_carlo", CASE))
     with pytest.raises(SystemExit) as exc:
         main(["run", "threshold", "wind_mz2_30", "--config", CONFIG,

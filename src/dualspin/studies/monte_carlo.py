@@ -191,6 +191,20 @@ def _turbulence(slice_: dict, speed: float):
     return sigma, labels, length, altitude
 
 
+def _check_ranges(slice_: dict) -> None:
+    """The search must cover the mean-wind grid: a trajectory outside the searched range
+    is known divergent at its lower end or bounded at its upper end, nothing beyond."""
+    settings = slice_["study"]["settings"]
+    grid, search = settings["mean_wind"], settings["search"]
+    if not (search["lower"] <= grid["start"] and grid["stop"] <= search["upper"]
+            and grid["start"] < grid["stop"] and search["lower"] < search["upper"]):
+        raise case_inputs.ConfigError(
+            f"config keys 'studies.monte_carlo.search' = [{search['lower']!r}, "
+            f"{search['upper']!r}] m s-1 and 'studies.monte_carlo.mean_wind' = "
+            f"[{grid['start']!r}, {grid['stop']!r}] m s-1: the search must cover the grid "
+            "(lower <= start < stop <= upper)")
+
+
 def _classes(found, lower: np.ndarray) -> np.ndarray:
     """Per problem, where its critical value lies (:data:`IN_RANGE` …), from its bracket and
     the checked end at the search's lower value."""
@@ -211,6 +225,7 @@ def _classes(found, lower: np.ndarray) -> np.ndarray:
 def _chunk(slice_: dict, indices: np.ndarray, progress) -> xr.Dataset:
     """The brackets of the trajectories ``indices`` at every σ and axis (a chunk)."""
     settings, spec = slice_["study"]["settings"], slice_["study"]["spec"]
+    _check_ranges(slice_)
     cm = case_model(slice_)
     calm = cm.model.baseline(cm.parameters)
     base = cm.vector(calm)
