@@ -175,3 +175,14 @@ def test_the_figure_draws_the_study_s_output(whole, tmp_path):
 
     FIGURES["monte_carlo"]([whole], tmp_path / "mc")
     assert (tmp_path / "mc.png").stat().st_size > 10_000
+
+
+def test_the_report_reads_the_winds_of_each_probability_level(whole):
+    from dualspin.report.findings import monte_carlo_findings
+    from dualspin.report.inputs import DatasetEntry
+
+    lines = monte_carlo_findings(DatasetEntry("mc.nc", "monte_carlo", CASE, whole))
+    assert len(lines) == 2 and all("7 trajectories per point, within 7 s" in s for s in lines)
+    calm = float(whole["wind_at_level"].values[0, 0, 0])
+    assert f"σ = 0: deterministic, divergent from {calm:.4g}" in lines[0]
+    assert "P = 50 % at" in lines[0] and "(severe)" in lines[0]

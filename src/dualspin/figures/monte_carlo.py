@@ -121,13 +121,16 @@ def monte_carlo(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None
                                  np.where(np.isfinite(hi), hi - at, 0.0)])
                 bottom.errorbar(at, sigma, xerr=err, fmt=_MARKERS.get(float(q), "s"), ms=4,
                                 color="white", mec="black", ecolor="white", lw=1.0,
-                                capsize=2, label=f"P = {q:g}", clip_on=False, zorder=3)
+                                capsize=2, label=f"P = {q:g}", zorder=3)
             axis = _axes(ds)[a]
             top.text(0.04, 0.96, f"{_label(ds)}\n{_AXIS_TEXT.get(axis, axis)}",
                      transform=top.transAxes, va="top", ha="left", fontsize="x-small")
             top.set_ylim(-0.02, 1.02)
             bottom.set_xlabel(f"mean wind [{unit}]")
             bottom.set_xlim(wind[0], wind[-1])
+            edges = _edges(sigma)
+            # a margin below σ = 0, so that its markers show whole
+            bottom.set_ylim(edges[0] - 0.04 * (edges[-1] - edges[0]), edges[-1])
             style.panel_label(top, c)
             style.panel_label(bottom, len(columns) + c)
             if c == 0:

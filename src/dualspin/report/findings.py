@@ -199,6 +199,43 @@ def critical_findings(entry: DatasetEntry) -> str:
     return plain_text(text + _critical_run(ds) + _near_threshold(ds) + ".")
 
 
+def _wind_text(value: float, lower: float, upper: float, exact: bool) -> str:
+    """A mean wind of a probability level with its 95 % interval (unbounded ends named)."""
+    if not math.isfinite(value):
+        return "outside the searched range"
+    if exact:
+        return f"{num(value, 4)} m/s"
+    low = f"{num(lower, 4)}" if math.isfinite(lower) else "below the sample"
+    high = f"{num(upper, 4)}" if math.isfinite(upper) else "above the sample"
+    return f"{num(value, 4)} m/s (95 %: {low} to {high})"
+
+
+def monte_carlo_findings(entry: DatasetEntry) -> list[str]:
+    """Per axis and intensity, the mean winds at which P(divergence) reaches its levels."""
+    ds = entry.ds
+    levels = ds["level"].values
+    out = []
+    for a, axis in enumerate(ds["axis"].values):
+        parts = []
+        for i, sigma in enumerate(ds["sigma"].values):
+            label = str(ds["sigma_label"].values[i]) if "sigma_label" in ds else ""
+            named = f" ({label})" if label and not label[0].isdigit() else ""
+            winds = [_wind_text(float(ds["wind_at_level"].values[i, a, j]),
+                                float(ds["wind_at_level_lower"].values[i, a, j]),
+                                float(ds["wind_at_level_upper"].values[i, a, j]), sigma == 0)
+                     for j in range(levels.size)]
+            if sigma == 0:
+                parts.append(f"σ = 0: deterministic, divergent from {winds[0]}")
+            else:
+                parts.append(f"σ = {num(float(sigma), 3)} m/s{named}: " + ", ".join(
+                    f"P = {num(100 * q, 3)} % at {w}" for q, w in zip(levels, winds)))
+        out.append(plain_text(
+            f"{entry.case}, mean wind along {axis} ({int(ds.attrs.get('samples', 0))} "
+            f"trajectories per point, within {num(float(ds.attrs.get('end_time_s', math.nan)), 3)}"
+            f" s): " + "; ".join(parts) + "."))
+    return out
+
+
 def figure_claims(info: FigureInfo, inputs: ReportInputs) -> pd.DataFrame:
     """The claims about a figure: those whose paper section (or id) matches
     ``info.claims``, and those the paper does not list computed by an output drawn in it."""
@@ -226,6 +263,8 @@ def figure_findings(info: FigureInfo, inputs: ReportInputs) -> list[str]:
             out += threshold_findings(entry)
         elif "delta_c" in entry.ds.variables:
             out.append(critical_findings(entry))
+        elif "wind_at_level" in entry.ds.variables:
+            out += monte_carlo_findings(entry)
         elif "eig_real" in entry.ds.variables and \
                 entry.ds.attrs.get("model", DEFAULT_MODEL) != DEFAULT_MODEL:
             out += model_hopf_sentences(entry)
