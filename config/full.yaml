@@ -27,3 +27,15 @@ studies:
                     vary: {parameter: density, start: 0.28, stop: 0.298, step: 0.001, unit: kg m-3}}
       fp2_wy_mz2_30: {phases: 16, vary: {parameter: wy2, start: 0.0, stop: 50.0, step: 2.0, unit: m s-1}}
       fp2_wy_mzz2_m25: {phases: 16, vary: {parameter: wy2, start: 0.0, stop: 50.0, step: 2.0, unit: m s-1}}
+  # 381 trajectories per point (Wilson 95 % intervals at most 0.1 wide), brackets of
+  # 0.01 m/s, six intensities (none to twice severe at 13 km), in 8 chunk jobs per case:
+  # about 1.2e5 runs of 14 s, some minutes of CPU (`snakemake --workflow-profile
+  # profiles/slurm` spreads the chunks over a cluster).
+  monte_carlo:
+    target_width: 0.1
+    chunks: 8
+    mean_wind: {start: 0.0, stop: 60.0, step: 0.25, unit: m s-1}
+    search: {lower: 0.0, upper: 120.0, tolerance: 0.01, unit: m s-1}
+    cases:
+      fp2_mz2_30: {sigma: {values: [0.0, moderate, 2.5, severe, 7.0, 9.3], unit: m s-1}}
+      fp2_mzz2_m25: {sigma: {values: [0.0, moderate, 2.5, severe, 7.0, 9.3], unit: m s-1}}
