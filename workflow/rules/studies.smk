@@ -2,7 +2,9 @@
 # common.smk), one NetCDF file out.
 # Studies: phase_trajectories (Fig. 3), equilibrium_branch (Fig. 4), eigenvalues (Table 3),
 # calibration (parameters the paper omits), projection_sequence (Figs. 6, 8-11),
-# threshold (section 4.4), hopf (section 4.3, Fig. 7), critical_trajectory (Fig. 12).
+# threshold (section 4.4), hopf (section 4.3, Fig. 7), critical_trajectory (Fig. 12), and
+# beyond the paper stability_factors, wind_direction, boundary, disturbance and the
+# chunked monte_carlo (rules run_chunk and merge_chunks below).
 
 
 wildcard_constraints:
