@@ -186,3 +186,18 @@ def test_the_report_reads_the_winds_of_each_probability_level(whole):
     calm = float(whole["wind_at_level"].values[0, 0, 0])
     assert f"σ = 0: deterministic, divergent from {calm:.4g}" in lines[0]
     assert "P = 50 % at" in lines[0] and "(severe)" in lines[0]
+
+
+def test_a_wind_outside_the_searched_range_is_named_so_not_given_a_number():
+    """Three of 40 histories divergent already at the lower end of the search: the 1 %
+    wind is below the range (NaN with the reason), the median a number; and the ranks of
+    the median's interval for 21 values are the 6th and the 16th."""
+    from dualspin.engine.probability import quantile_ranks
+    from dualspin.studies.monte_carlo import _quantiles
+
+    value = np.full((1, 1, 40), 50.0)
+    value[0, 0, :3] = -np.inf
+    at, lo, hi, why = _quantiles(value, np.array([0.01, 0.5]), 0.0, 120.0, np.array([False]))
+    assert np.isnan(at[0, 0, 0]) and "value below the searched range [0, 120]" in why[0, 0, 0]
+    assert at[0, 0, 1] == 50.0 and why[0, 0, 1] == ""
+    assert quantile_ranks(21, 0.5) == (6, 16)

@@ -28,7 +28,7 @@ import numpy as np
 from scipy.stats import binom
 
 __all__ = ["Z95", "wilson_interval", "samples_for_width", "largest_width",
-           "empirical_quantile", "quantile_interval"]
+           "empirical_quantile", "quantile_ranks", "quantile_interval"]
 
 #: The two-sided 95 % quantile of the standard normal distribution.
 Z95 = 1.959963984540054
@@ -79,19 +79,24 @@ def empirical_quantile(values: np.ndarray, q: float) -> float:
     return float(v[max(1, math.ceil(q * v.size - 1e-12)) - 1])
 
 
+def quantile_ranks(n: int, q: float, level: float = 0.95) -> tuple[int, int]:
+    """The 1-based ranks ``(r, s)`` of the order statistics that bound the q-quantile of
+    ``n`` values with probability at least ``level``, from the Binomial(n, q) tails of
+    ``(1 − level)/2`` each: ``P(B ≤ r − 1) ≤ tail`` and ``P(B ≥ s) ≤ tail``.  ``r = 0``
+    or ``s = n + 1`` where ``n`` values are too few to bound that side."""
+    tail = (1.0 - level) / 2.0
+    return int(binom.ppf(tail, n, q)), int(binom.ppf(1.0 - tail, n, q)) + 1
+
+
 def quantile_interval(values: np.ndarray, q: float, level: float = 0.95) -> tuple[float, float]:
     """A distribution-free interval ``[v_(r), v_(s)]`` of order statistics that holds the
-    q-quantile with probability at least ``level`` (module notes), ``r`` and ``s`` from the
-    Binomial(n, q) tails of ``(1 − level)/2`` each; −inf or +inf where the sample is too
-    small to bound that side."""
+    q-quantile with probability at least ``level`` (:func:`quantile_ranks`); −inf or +inf
+    where the sample is too small to bound that side."""
     v = np.sort(np.asarray(values, dtype=float))
     n = v.size
     if n == 0 or np.isnan(v).any():
         raise ValueError("quantile_interval: needs a non-empty sample without NaN")
-    tail = (1.0 - level) / 2.0
-    # P(v_(r) <= x_q) = P(B >= r): the largest r with P(B >= r) >= 1 - tail
-    r = int(binom.ppf(tail, n, q))              # P(B <= r - 1) <= tail
-    s = int(binom.ppf(1.0 - tail, n, q)) + 1    # P(B >= s) <= tail
+    r, s = quantile_ranks(n, q, level)
     lower = v[r - 1] if r >= 1 else -math.inf
     upper = v[s - 1] if s <= n else math.inf
     return float(lower), float(upper)

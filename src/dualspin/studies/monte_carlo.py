@@ -48,7 +48,7 @@ import xarray as xr
 
 from .. import case_inputs
 from ..engine.outcomes import DIVERGED
-from ..engine.probability import (Z95, empirical_quantile, quantile_interval,
+from ..engine.probability import (Z95, empirical_quantile, quantile_interval, quantile_ranks,
                                   samples_for_width, wilson_interval)
 from ..engine.thresholds import critical_values
 from ..model import turbulence as tb
@@ -425,14 +425,17 @@ def _quantiles(value: np.ndarray, levels: np.ndarray, lower: float, upper: float
             for j, q in enumerate(levels):
                 point = empirical_quantile(sample, q)
                 ends = (point, point) if calm[i] else quantile_interval(sample, q)
+                r, s = quantile_ranks(sample.size, q)
                 notes = []
-                for name, v, box in (("value", point, at), ("lower end", ends[0], lo),
-                                     ("upper end", ends[1], hi)):
+                for name, v, box, few in (("value", point, at, False),
+                                          ("lower end", ends[0], lo, r < 1 and not calm[i]),
+                                          ("upper end", ends[1], hi,
+                                           s > sample.size and not calm[i])):
                     if np.isfinite(v):
                         box[i, a, j] = v
-                    elif v == -np.inf and name == "lower end" and point > -np.inf:
+                    elif few:
                         notes.append(f"{sample.size} trajectories cannot bound the interval "
-                                     "from below")
+                                     f"{'from below' if v < 0 else 'from above'}")
                     else:
                         notes.append(f"{name} {'below' if v < 0 else 'above'} the searched "
                                      f"range [{lower:g}, {upper:g}] m s-1")
