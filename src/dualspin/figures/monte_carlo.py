@@ -139,7 +139,7 @@ def monte_carlo(datasets: list[xr.Dataset], out_base: str | os.PathLike) -> None
         handles, labels = grid[0, 0].get_legend_handles_labels()
         marks, names = grid[1, 0].get_legend_handles_labels()
         fig.legend(handles + marks, labels + names, loc="outside lower center",
-                   fontsize="small", frameon=False, ncols=len(handles) + len(marks))
+                   fontsize="small", frameon=False, ncols=min(4, len(handles) + len(marks)))
         if mesh is not None:
             fig.colorbar(mesh, ax=grid[1, :].tolist(), label="P(divergence)", shrink=0.9)
         style.save(fig, out_base)
