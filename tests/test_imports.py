@@ -78,7 +78,7 @@ def test_where_a_study_or_figure_lives_is_known_without_importing_it():
                  "result = [FIGURES.module('fig6'), STUDY_FUNCTIONS.module('hopf'), list(FIGURES)]")
     fig6, hopf, figures = out["result"]
     assert (fig6, hopf) == ("dualspin.figures.sequences", "dualspin.studies.hopf")
-    assert figures[:3] == ["fig3", "fig4", "table3"] and len(figures) == 16
+    assert figures[:3] == ["fig3", "fig4", "table3"] and len(figures) == 17
     assert out["heavy"] == []
 
 
