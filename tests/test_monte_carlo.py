@@ -97,6 +97,8 @@ def test_the_merged_result_is_the_same_bit_for_bit_whatever_the_chunking(small, 
     assert [p.sizes["sample"] for p in parts] == [3, 2, 2]
     merged = merge_monte_carlo(small, parts[::-1])        # in any order
     xr.testing.assert_identical(_data(merged.drop_attrs()), _data(whole.drop_attrs()))
+    with pytest.raises(case_inputs.ConfigError, match="more chunks than the 7 trajectories"):
+        monte_carlo_study(small, chunk=(0, 8))
     with pytest.raises(ValueError, match=r"missing \[5, 6\]"):
         merge_monte_carlo(small, parts[:2])
     with pytest.raises(ValueError, match=r"twice \[0, 1, 2\]"):

@@ -113,6 +113,7 @@ STUDY_DECLARATION = {
                 "figure": {"$ref": "#/$defs/figure_names"},
                 "fixed": {"$ref": "#/$defs/overrides"},
                 "altitude": {"$ref": "#/$defs/nonnegative_setting"},
+                "chunks": {"type": "integer", "minimum": 1},
                 "scale_length": {"$ref": "#/$defs/positive_setting"},
                 "sigma": {
                     "type": "object", "additionalProperties": False,
@@ -328,6 +329,11 @@ def monte_carlo_study(slice_: dict, progress=None, chunk: tuple[int, int] | None
     settings = slice_["study"]["settings"]
     n = sample_count(settings)
     k, chunks = chunk if chunk is not None else (0, 1)
+    if chunks > n:
+        raise case_inputs.ConfigError(
+            f"--chunk {k + 1}/{chunks} (config key 'chunks' of studies.monte_carlo or its case "
+            f"{slice_['study']['case']!r}): more chunks than the {n} trajectories per point "
+            f"(target_width {settings['target_width']!r}); at most {n}")
     part = _chunk(slice_, chunk_indices(n, k, chunks), progress)
     if chunk is not None:
         part.attrs["chunk"] = f"{k + 1} of {chunks}"
