@@ -74,6 +74,19 @@ $defs:
     anyOf:
       - {type: string}
       - {type: array, minItems: 1, items: {type: string}}
+  axis_claims:   # claim ids by wind axis: wy (w_y2), wz (w_z2)
+    type: object
+    additionalProperties: false
+    properties: {wy: {type: string}, wz: {type: string}}
+  wind_search:   # a bracket of wind speeds and the width it is closed to
+    type: object
+    additionalProperties: false
+    required: [lower, upper, tolerance, unit]
+    properties:
+      lower: {type: number, minimum: 0}
+      upper: {type: number, exclusiveMinimum: 0}
+      tolerance: {type: number, exclusiveMinimum: 0}
+      unit: {const: m s-1}
   nonnegative_setting:
     allOf:
       - $ref: "#/$defs/setting"

@@ -87,14 +87,7 @@ STUDY_DECLARATION = {
                                "step": {"type": "number", "exclusiveMinimum": 0},
                                "unit": {"const": "m s-1"}},
             },
-            "search": {
-                "type": "object", "additionalProperties": False,
-                "required": ["lower", "upper", "tolerance", "unit"],
-                "properties": {"lower": {"type": "number", "minimum": 0},
-                               "upper": {"type": "number", "exclusiveMinimum": 0},
-                               "tolerance": {"type": "number", "exclusiveMinimum": 0},
-                               "unit": {"const": "m s-1"}},
-            },
+            "search": {"$ref": "#/$defs/wind_search"},
             "turbulence": {
                 "type": "object", "additionalProperties": False,
                 "required": ["terms", "u_min", "u_max"],
@@ -124,14 +117,8 @@ STUDY_DECLARATION = {
                             {"enum": ["light", "moderate", "severe"]}]}},
                         "unit": {"const": "m s-1"}},
                 },
-                "claims": {
-                    "type": "object", "additionalProperties": False,
-                    "properties": {"wy": {"type": "string"}, "wz": {"type": "string"}},
-                },
-                "against": {
-                    "type": "object", "additionalProperties": False,
-                    "properties": {"wy": {"type": "string"}, "wz": {"type": "string"}},
-                },
+                "claims": {"$ref": "#/$defs/axis_claims"},
+                "against": {"$ref": "#/$defs/axis_claims"},
             },
         },
     },

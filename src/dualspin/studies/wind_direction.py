@@ -79,14 +79,8 @@ STUDY_DECLARATION = {
                                    "band_tolerance": {"type": "number", "exclusiveMinimum": 0},
                                    "unit": {"const": "m s-1"}},
                 },
-                "claims": {
-                    "type": "object", "additionalProperties": False,
-                    "properties": {"wy": {"type": "string"}, "wz": {"type": "string"}},
-                },
-                "against": {
-                    "type": "object", "additionalProperties": False,
-                    "properties": {"wy": {"type": "string"}, "wz": {"type": "string"}},
-                },
+                "claims": {"$ref": "#/$defs/axis_claims"},
+                "against": {"$ref": "#/$defs/axis_claims"},
             },
         },
     },
