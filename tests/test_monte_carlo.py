@@ -203,3 +203,31 @@ def test_a_wind_outside_the_searched_range_is_named_so_not_given_a_number():
     assert np.isnan(at[0, 0, 0]) and "value below the searched range [0, 120]" in why[0, 0, 0]
     assert at[0, 0, 1] == 50.0 and why[0, 0, 1] == ""
     assert quantile_ranks(21, 0.5) == (6, 16)
+
+
+def test_the_command_line_runs_the_chunks_and_merges_them(small, whole, tmp_path):
+    """`dualspin run --chunk K/N` twice and `dualspin merge`: the case's probabilities,
+    bit for bit; a chunk written under another configuration is refused (exit 2)."""
+    import json
+
+    from dualspin.cli import main
+    from dualspin.io import read_dataset
+
+    text = json.dumps(case_inputs.numeric_slice(small))
+    parts = []
+    for k in (1, 2):
+        parts.append(str(tmp_path / f"{k}-of-2.nc"))
+        main(["-q", "run", "monte_carlo", CASE, "--slice", text, "--chunk", f"{k}/2",
+              "--out", parts[-1]])
+    main(["-q", "merge", "monte_carlo", CASE, "--slice", text, "--out", str(tmp_path / "m.nc"),
+          *parts])
+    merged = read_dataset(tmp_path / "m.nc")
+    for name in ("probability", "critical_lower", "critical_upper", "wind_at_level"):
+        np.testing.assert_array_equal(merged[name].values, whole[name].values, err_msg=name)
+    other = dict(small, study=dict(small["study"], settings=dict(small["study"]["settings"],
+                                                                  seed=1)))
+    with pytest.raises(SystemExit) as exc:
+        main(["-q", "merge", "monte_carlo", CASE, "--slice",
+              json.dumps(case_inputs.numeric_slice(other)), "--out", str(tmp_path / "x.nc"),
+              *parts])
+    assert exc.value.code == 2 and not (tmp_path / "x.nc").exists()
