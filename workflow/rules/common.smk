@@ -141,9 +141,9 @@ def chunk_count(study, case):
 
 def chunk_outputs(wildcards):
     """The chunk files a merge job reads, in chunk order."""
-    n = chunk_count(wildcards.chunked, wildcards.case)
+    n = chunk_count(wildcards.study, wildcards.case)
     return [
-        f"results/chunks/{wildcards.chunked}/{wildcards.case}/{k}-of-{n}.nc"
+        f"results/chunks/{wildcards.study}/{wildcards.case}/{k}-of-{n}.nc"
         for k in range(1, n + 1)
     ]
 
@@ -206,17 +206,8 @@ def write_slice(study, case):
 
 
 def slice_input(wildcards):
-    """The slice file a job reads (in a dry run only once it exists)."""
-    return _slice_file(wildcards.study, wildcards.case)
-
-
-def slice_input_chunked(wildcards):
-    """The slice file of a chunk or merge job."""
-    return _slice_file(wildcards.chunked, wildcards.case)
-
-
-def _slice_file(study, case):
-    path = slice_path(study, case)
+    """The slice file a study, chunk or merge job reads (in a dry run only once it exists)."""
+    path = slice_path(wildcards.study, wildcards.case)
     return [path] if WRITES_SLICES or Path(path).is_file() else []
 
 
@@ -270,18 +261,9 @@ def case_spec(study, case):
 
 
 def kernel_stamps(wildcards):
-    """The stamps of the drivers a study job integrates with."""
-    return _stamps(wildcards.study, wildcards.case)
-
-
-def kernel_stamps_chunked(wildcards):
-    """The stamps of the drivers a chunk job integrates with."""
-    return _stamps(wildcards.chunked, wildcards.case)
-
-
-def _stamps(study, case):
-    spec = case_spec(study, case)
-    return [kernel_stamp(name) for name in kernels_for(study, spec)]
+    """The stamps of the drivers a study or chunk job integrates with."""
+    spec = case_spec(wildcards.study, wildcards.case)
+    return [kernel_stamp(name) for name in kernels_for(wildcards.study, spec)]
 
 
 def remove_stale_stamps():
@@ -324,7 +306,7 @@ def study_priority(wildcards):
 
 def chunk_priority(wildcards):
     """A chunk job's share of its case's estimated wall time, as :func:`study_priority`."""
-    seconds = _estimated_seconds().get((wildcards.chunked, wildcards.case), 0.0)
+    seconds = _estimated_seconds().get((wildcards.study, wildcards.case), 0.0)
     return 1.0 + seconds / max(1, int(wildcards.chunks))
 
 

@@ -8,8 +8,6 @@
 
 
 wildcard_constraints:
-    study="|".join(PLAIN_STUDIES),
-    chunked="|".join(CHUNKED_STUDIES) or "(?!)",
     chunk="[0-9]+",
     chunks="[0-9]+",
     case="[A-Za-z0-9][A-Za-z0-9_-]*",
@@ -45,6 +43,8 @@ rule run_study:
         "results/{study}/{case}.nc",
     log:
         "results/logs/{study}/{case}.log",
+    wildcard_constraints:
+        study="|".join(PLAIN_STUDIES),
     priority: study_priority
     threads: 1
     params:
@@ -63,36 +63,40 @@ rule run_study:
 # alone. Under a cluster executor each chunk is a cluster job of its own.
 rule run_chunk:
     input:
-        slice=slice_input_chunked,
-        kernels=kernel_stamps_chunked,
+        slice=slice_input,
+        kernels=kernel_stamps,
     output:
-        "results/chunks/{chunked}/{case}/{chunk}-of-{chunks}.nc",
+        "results/chunks/{study}/{case}/{chunk}-of-{chunks}.nc",
     log:
-        "results/logs/chunks/{chunked}/{case}/{chunk}-of-{chunks}.log",
+        "results/logs/chunks/{study}/{case}/{chunk}-of-{chunks}.log",
+    wildcard_constraints:
+        study="|".join(CHUNKED_STUDIES),
     priority: chunk_priority
     threads: 1
     params:
-        slice=lambda wc: slice_path(wc.chunked, wc.case),
-        config_sha256=lambda wc: slice_sha256(wc.chunked, wc.case),
-        code=lambda wc: study_code(wc.chunked, wc.case),
+        slice=lambda wc: slice_path(wc.study, wc.case),
+        config_sha256=lambda wc: slice_sha256(wc.study, wc.case),
+        code=lambda wc: study_code(wc.study, wc.case),
     shell:
-        "NUMBA_NUM_THREADS={threads} dualspin run {wildcards.chunked} {wildcards.case} "
+        "NUMBA_NUM_THREADS={threads} dualspin run {wildcards.study} {wildcards.case} "
         "--chunk {wildcards.chunk}/{wildcards.chunks} --slice {params.slice} "
         "--out {output} --log {log}"
 
 
 rule merge_chunks:
     input:
-        slice=slice_input_chunked,
+        slice=slice_input,
         chunks=chunk_outputs,
     output:
-        "results/{chunked}/{case}.nc",
+        "results/{study}/{case}.nc",
     log:
-        "results/logs/{chunked}/{case}.log",
+        "results/logs/{study}/{case}.log",
+    wildcard_constraints:
+        study="|".join(CHUNKED_STUDIES),
     threads: 1
     params:
-        slice=lambda wc: slice_path(wc.chunked, wc.case),
-        code=lambda wc: study_code(wc.chunked, wc.case),
+        slice=lambda wc: slice_path(wc.study, wc.case),
+        code=lambda wc: study_code(wc.study, wc.case),
     shell:
-        "dualspin merge {wildcards.chunked} {wildcards.case} --slice {params.slice} "
+        "dualspin merge {wildcards.study} {wildcards.case} --slice {params.slice} "
         "--out {output} --log {log} {input.chunks}"
