@@ -309,7 +309,7 @@ def load_drivers(names=None) -> None:
     from .studies.kernels import load_cached
 
     start = time.monotonic()
-    loaded = [w.name for w in load_cached(names)]
+    loaded = [w.name for w in load_cached(names) if w.how != "ready"]    # not in memory before
     if loaded:
         _say(f"loaded the drivers {', '.join(loaded)} ({time.monotonic() - start:.1f} s)")
 
@@ -415,7 +415,8 @@ def serve(path: str, parent: int | None = None, idle: float = IDLE_SECONDS,
     """
     command = command_function(entry)
     preload()
-    if entry == COMMAND_ENTRY:
+    loads = entry == COMMAND_ENTRY          # the package's own commands integrate
+    if loads:
         load_drivers()
     wake_r, wake_w = os.pipe()
     os.set_blocking(wake_w, False)
@@ -440,7 +441,7 @@ def serve(path: str, parent: int | None = None, idle: float = IDLE_SECONDS,
             ready, _, _ = select.select([listener, wake_r], [], [], 1.0)
             if wake_r in ready:
                 os.read(wake_r, 4096)
-            _reap(children, loads=entry == COMMAND_ENTRY)
+            _reap(children, loads=loads)
             if listener not in ready:
                 continue
             conn, _ = listener.accept()
@@ -512,12 +513,12 @@ def _reap(children: dict[int, tuple[socket.socket, float, str]], loads: bool = F
             return
         entry = children.pop(pid, None)
         if entry is not None:
-            conn, started, _command = entry
+            conn, started, command = entry
             status = _exit_status(wait_status)
             _send(conn, {"status": status})
             conn.close()
             _say(f"process {pid}: exit status {status} after {time.monotonic() - started:.1f} s")
-            words = _command.split()
+            words = command.split()
             if loads and status == 0 and words[1:2] == ["kernels"] and len(words) > 2:
                 load_drivers([words[2]])
 

@@ -160,11 +160,12 @@ def warm_up(name: str) -> WarmUp:
 
     kernel = KERNELS[name]
     model = load_model(kernel.model)
-    system = model_compiled_system(model)
     if kernel.variational:
         from ..engine.variational import variational_system
 
         system = variational_system(model_autonomous_system(model), model.jacobian_compiled)
+    else:
+        system = model_compiled_system(model)
     # A section, if the model has one: the driver is the same for all and for none.
     section = next(iter(model.sections.values()), None) if not kernel.variational else None
     records = _KernelRecords()
@@ -189,7 +190,7 @@ def load_cached(names=None) -> list[WarmUp]:
     that Numba's on-disk cache holds, compiling none (:func:`dualspin.engine.batch.cached_only`).
 
     The job server does this before it forks its jobs, which then find their drivers in
-    memory instead of each loading its own from disk (0.3–0.5 s a job).  The warm-ups
+    memory instead of each loading its own from disk (0.1–0.2 s a job, measured).  The warm-ups
     integrate one trajectory, on the calling thread: Numba's threading layer is not
     launched, so the process stays safe to fork.
     """

@@ -437,15 +437,15 @@ def _quantiles(value: np.ndarray, levels: np.ndarray, lower: float, upper: float
 
 
 def _claims(ds: xr.Dataset, spec: dict) -> ClaimSet:
-    """At σ = 0: the mean wind at P = 50 % (the deterministic critical wind), compared with
-    the §4.4 threshold the case names (``against``) within the search tolerance."""
+    """At σ = 0 every trajectory is the same one: its critical mean wind (that of trajectory
+    0), compared with the §4.4 threshold the case names (``against``) within the search
+    tolerance."""
     claims = ClaimSet()
-    sigma = ds["sigma"].values
+    calm = np.flatnonzero(ds["sigma"].values == 0.0)
     tol = float(ds.attrs["tolerance_m_s-1"])
     for key, claim in spec.get("claims", {}).items():
         axis = _CLAIM_AXIS[key]
         other = spec.get("against", {}).get(key, "")
-        calm = np.flatnonzero(sigma == 0.0)
         if not calm.size:
             claims.add(claim, math.nan, "m s-1", passed=False,
                        note="the case has no sigma = 0: nothing to compare")
