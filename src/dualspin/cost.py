@@ -437,10 +437,9 @@ def _disturbance(config, block, case, spec) -> CaseCost:
 
 
 def _monte_carlo(config, block, case, spec) -> CaseCost:
-    from .engine.probability import samples_for_width
-
     sr = block["search"]
-    n = float(samples_for_width(float(block["target_width"])))
+    z = 1.959963984540054           # dualspin.engine.probability.Z95, without importing SciPy
+    n = max(1.0, math.ceil(z * z * (1.0 / block["target_width"] ** 2 - 1.0)))
     sigmas = spec["sigma"]["values"]
     calm = sum(1 for s in sigmas if not isinstance(s, str) and float(s) == 0.0)
     # sigma = 0: every trajectory is the same, searched once per axis and chunk

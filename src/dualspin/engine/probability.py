@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.stats import binom
 
 __all__ = ["Z95", "wilson_interval", "samples_for_width", "largest_width",
            "empirical_quantile", "quantile_ranks", "quantile_interval"]
@@ -83,8 +84,6 @@ def quantile_ranks(n: int, q: float, level: float = 0.95) -> tuple[int, int]:
     ``n`` values with probability at least ``level``, from the Binomial(n, q) tails of
     ``(1 − level)/2`` each: ``P(B ≤ r − 1) ≤ tail`` and ``P(B ≥ s) ≤ tail``.  ``r = 0``
     or ``s = n + 1`` where ``n`` values are too few to bound that side."""
-    from scipy.stats import binom       # here: the rest of the module needs no SciPy
-
     tail = (1.0 - level) / 2.0
     return int(binom.ppf(tail, n, q)), int(binom.ppf(1.0 - tail, n, q)) + 1
 
